@@ -1,0 +1,128 @@
+# selfcal - one entry point. `make help` lists the targets.
+#
+# Variables:
+#   SC_REAL=double|float   real type of the library (default double on the host)
+#   SAN=1                  build and test with ASan + UBSan
+#   CROSS_COMPILE=arm-none-eabi-   cross toolchain prefix (target builds)
+#   BUILD=dir              build directory (default build/<real>[-san])
+#   PREFIX=/usr/local      install prefix
+
+SC_REAL ?= double
+SAN ?= 0
+PREFIX ?= /usr/local
+CROSS_COMPILE ?=
+
+ifeq ($(SC_REAL),double)
+  REAL_DEF := -DSC_REAL_DOUBLE=1
+else ifeq ($(SC_REAL),float)
+  REAL_DEF := -DSC_REAL_DOUBLE=0
+else
+  $(error SC_REAL must be double or float, not '$(SC_REAL)')
+endif
+
+ifeq ($(SAN),1)
+  BUILD ?= build/$(SC_REAL)-san
+  SANFLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+else
+  BUILD ?= build/$(SC_REAL)
+  SANFLAGS :=
+endif
+
+CC := $(CROSS_COMPILE)gcc
+AR := $(CROSS_COMPILE)ar
+
+OPT ?= -O2
+# The library builds with the strictest flags; tests and tools are relaxed.
+STRICT := -std=c99 -Wall -Wextra -Wpedantic -Wconversion -Wdouble-promotion \
+          -Wshadow -Werror
+RELAXED := -std=c99 -Wall -Wextra -Wno-unused-parameter -Wno-sign-compare
+CPPFLAGS_LIB := -Ilib/include $(REAL_DEF) $(EXTRA_DEFS)
+CFLAGS_COMMON := $(OPT) -g $(SANFLAGS)
+LDFLAGS_COMMON := $(SANFLAGS)
+
+LIB_SRC := $(wildcard lib/src/*.c)
+LIB_OBJ := $(patsubst lib/src/%.c,$(BUILD)/lib/%.o,$(LIB_SRC))
+LIB_A := $(BUILD)/libselfcal.a
+
+TEST_SUPPORT_SRC := $(wildcard tests/support/*.c)
+TEST_SUPPORT_OBJ := $(patsubst tests/support/%.c,$(BUILD)/tests/support/%.o,$(TEST_SUPPORT_SRC))
+TEST_SRC := $(wildcard tests/test_*.c)
+TEST_BIN := $(patsubst tests/%.c,$(BUILD)/tests/%,$(TEST_SRC))
+
+BENCH_SRC := $(wildcard bench/bench_*.c)
+BENCH_BIN := $(patsubst bench/%.c,$(BUILD)/bench/%,$(BENCH_SRC))
+
+.PHONY: all lib tests test bench size demo target target-test install clean help prereqs
+
+all: lib tests
+
+lib: $(LIB_A)
+
+$(BUILD)/lib/%.o: lib/src/%.c $(wildcard lib/include/*.h) | $(BUILD)/lib
+	$(CC) $(CPPFLAGS_LIB) $(STRICT) $(CFLAGS_COMMON) -c $< -o $@
+
+$(LIB_A): $(LIB_OBJ)
+	rm -f $@
+	$(AR) rcs $@ $^
+
+$(BUILD)/tests/support/%.o: tests/support/%.c $(wildcard tests/support/*.h) $(wildcard lib/include/*.h) | $(BUILD)/tests/support
+	$(CC) $(CPPFLAGS_LIB) -Itests/support $(RELAXED) $(CFLAGS_COMMON) -c $< -o $@
+
+$(BUILD)/tests/%: tests/%.c $(TEST_SUPPORT_OBJ) $(LIB_A) $(wildcard tests/support/*.h) | $(BUILD)/tests/support
+	$(CC) $(CPPFLAGS_LIB) -Itests/support $(RELAXED) $(CFLAGS_COMMON) $< $(TEST_SUPPORT_OBJ) $(LIB_A) \
+	    $(LDFLAGS_COMMON) -lcmocka -lm -o $@
+
+$(BUILD)/bench/%: bench/%.c $(TEST_SUPPORT_OBJ) $(LIB_A) | $(BUILD)/bench
+	$(CC) $(CPPFLAGS_LIB) -Itests/support $(RELAXED) $(CFLAGS_COMMON) $< $(TEST_SUPPORT_OBJ) $(LIB_A) \
+	    $(LDFLAGS_COMMON) -lm -o $@
+
+$(BUILD)/lib $(BUILD)/tests/support $(BUILD)/bench:
+	mkdir -p $@
+
+tests: $(TEST_BIN)
+
+prereqs:
+	@bash scripts/prereqs.sh
+
+# Every suite runs; the last line is "N passed, N failed" over all suites.
+test: prereqs
+	@$(MAKE) --no-print-directory tests
+	@bash scripts/run_tests.sh $(TEST_BIN)
+
+bench: prereqs
+	@$(MAKE) --no-print-directory SC_REAL=$(SC_REAL) $(BENCH_BIN)
+	@bash scripts/bench.sh $(BUILD)
+
+size: lib
+	@size $(LIB_A) | awk 'NR==1 || /TOTALS/ {print} NR>1 && !/TOTALS/ {t+=$$1; d+=$$2; b+=$$3} END {printf "library total: text %d data %d bss %d bytes\n", t, d, b}' || true
+
+demo:
+	@echo "make demo: the host toolchain (generator -> LCM -> host_sim) is not built yet (issue 4)." >&2
+	@exit 2
+
+target target-test:
+	@echo "make $@: the Cortex-M4F target build is not implemented yet (firmware-target issue)." >&2
+	@exit 2
+
+install: lib
+	install -d $(DESTDIR)$(PREFIX)/include/selfcal $(DESTDIR)$(PREFIX)/lib/pkgconfig
+	install -m 644 lib/include/*.h $(DESTDIR)$(PREFIX)/include/selfcal/
+	install -m 644 $(LIB_A) $(DESTDIR)$(PREFIX)/lib/
+	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@REALDEF@|$(REAL_DEF)|' lib/selfcal.pc.in \
+	    > $(DESTDIR)$(PREFIX)/lib/pkgconfig/selfcal.pc
+
+clean:
+	rm -rf build
+
+help:
+	@echo "selfcal make targets:"
+	@echo "  make              library and test programs (SC_REAL=$(SC_REAL))"
+	@echo "  make test         install prerequisites if missing, run every suite"
+	@echo "  make demo         generator -> LCM -> host_sim -> report and plot"
+	@echo "  make bench        instruction counts (callgrind) side by side, with ratios"
+	@echo "  make size         text/data/bss of libselfcal.a"
+	@echo "  make target       Cortex-M4F build (CROSS_COMPILE=arm-none-eabi-)"
+	@echo "  make target-test  target tests under qemu-system-arm"
+	@echo "  make install      headers, libselfcal.a and selfcal.pc under PREFIX=$(PREFIX)"
+	@echo "  make clean        remove build/"
+	@echo "Variables: SC_REAL=double|float SAN=1 BUILD=dir PREFIX=dir CROSS_COMPILE=prefix"

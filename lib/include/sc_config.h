@@ -1,0 +1,53 @@
+/*
+ * sc_config.h - compile-time options of selfcal (the lwIP opt.h pattern).
+ *
+ * A project that links selfcal may define SC_USER_CONFIG_FILE (for example
+ * -DSC_USER_CONFIG_FILE='"my_sc_config.h"') to a header of its own that sets
+ * any of the options below; every option not set there gets the default
+ * given here. Every size in sc_calib_t follows from these options, so the
+ * memory footprint is fixed at compile time.
+ */
+#ifndef SC_CONFIG_H
+#define SC_CONFIG_H
+
+#ifdef SC_USER_CONFIG_FILE
+#include SC_USER_CONFIG_FILE
+#endif
+
+/* Real type of the library: 0 = float (single-precision FPU, the firmware
+ * default), 1 = double (host verification builds). */
+#ifndef SC_REAL_DOUBLE
+#define SC_REAL_DOUBLE 0
+#endif
+
+/* Optional parameter groups (MODEL.md): lever arm of the unit from the
+ * rotation centre (3 states) and g-sensitive gyro drift (9 states). */
+#ifndef SC_WITH_LEVER
+#define SC_WITH_LEVER 0
+#endif
+#ifndef SC_WITH_GSENS
+#define SC_WITH_GSENS 0
+#endif
+
+/* Number of filter states: the paper's 39 plus the optional groups. */
+#define SC_N_BASE_STATES 39
+#define SC_N_STATES \
+    (SC_N_BASE_STATES + 3 * (SC_WITH_LEVER) + 9 * (SC_WITH_GSENS))
+
+/* Largest state dimension the U-D routines accept (storage is sized by it). */
+#ifndef SC_UD_NMAX
+#define SC_UD_NMAX SC_N_STATES
+#endif
+
+/* Largest number of process-noise inputs of a time update (columns of G). */
+#ifndef SC_UD_RMAX
+#define SC_UD_RMAX 6
+#endif
+
+/* Number of rows of the transition matrix that differ from the identity
+ * in the structured time update (the attitude rows). */
+#ifndef SC_UD_MMAX
+#define SC_UD_MMAX 3
+#endif
+
+#endif /* SC_CONFIG_H */
