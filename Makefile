@@ -44,8 +44,12 @@ LIB_SRC := $(wildcard lib/src/*.c)
 LIB_OBJ := $(patsubst lib/src/%.c,$(BUILD)/lib/%.o,$(LIB_SRC))
 LIB_A := $(BUILD)/libselfcal.a
 
+# The truth simulator (tools/sim, double precision) is shared by the tests,
+# the benchmarks and the generator; test support code lives in tests/support.
+SIM_SRC := $(wildcard tools/sim/*.c)
+SIM_OBJ := $(patsubst tools/sim/%.c,$(BUILD)/sim/%.o,$(SIM_SRC))
 TEST_SUPPORT_SRC := $(wildcard tests/support/*.c)
-TEST_SUPPORT_OBJ := $(patsubst tests/support/%.c,$(BUILD)/tests/support/%.o,$(TEST_SUPPORT_SRC))
+TEST_SUPPORT_OBJ := $(patsubst tests/support/%.c,$(BUILD)/tests/support/%.o,$(TEST_SUPPORT_SRC)) $(SIM_OBJ)
 TEST_SRC := $(wildcard tests/test_*.c)
 TEST_BIN := $(patsubst tests/%.c,$(BUILD)/tests/%,$(TEST_SRC))
 
@@ -65,18 +69,21 @@ $(LIB_A): $(LIB_OBJ)
 	rm -f $@
 	$(AR) rcs $@ $^
 
+$(BUILD)/sim/%.o: tools/sim/%.c $(wildcard tools/sim/*.h) $(wildcard lib/include/*.h) | $(BUILD)/sim
+	$(CC) $(CPPFLAGS_LIB) -Itools/sim $(RELAXED) -Wconversion -Wshadow $(CFLAGS_COMMON) -c $< -o $@
+
 $(BUILD)/tests/support/%.o: tests/support/%.c $(wildcard tests/support/*.h) $(wildcard lib/include/*.h) | $(BUILD)/tests/support
-	$(CC) $(CPPFLAGS_LIB) -Itests/support $(RELAXED) $(CFLAGS_COMMON) -c $< -o $@
+	$(CC) $(CPPFLAGS_LIB) -Itests/support -Itools/sim $(RELAXED) $(CFLAGS_COMMON) -c $< -o $@
 
 $(BUILD)/tests/%: tests/%.c $(TEST_SUPPORT_OBJ) $(LIB_A) $(wildcard tests/support/*.h) | $(BUILD)/tests/support
-	$(CC) $(CPPFLAGS_LIB) -Itests/support $(RELAXED) $(CFLAGS_COMMON) $< $(TEST_SUPPORT_OBJ) $(LIB_A) \
+	$(CC) $(CPPFLAGS_LIB) -Itests/support -Itools/sim $(RELAXED) $(CFLAGS_COMMON) $< $(TEST_SUPPORT_OBJ) $(LIB_A) \
 	    $(LDFLAGS_COMMON) -lcmocka -lm -o $@
 
 $(BUILD)/bench/%: bench/%.c $(TEST_SUPPORT_OBJ) $(LIB_A) | $(BUILD)/bench
-	$(CC) $(CPPFLAGS_LIB) -Itests/support $(RELAXED) $(CFLAGS_COMMON) $< $(TEST_SUPPORT_OBJ) $(LIB_A) \
+	$(CC) $(CPPFLAGS_LIB) -Itests/support -Itools/sim $(RELAXED) $(CFLAGS_COMMON) $< $(TEST_SUPPORT_OBJ) $(LIB_A) \
 	    $(LDFLAGS_COMMON) -lm -o $@
 
-$(BUILD)/lib $(BUILD)/tests/support $(BUILD)/bench:
+$(BUILD)/lib $(BUILD)/tests/support $(BUILD)/bench $(BUILD)/sim:
 	mkdir -p $@
 
 tests: $(TEST_BIN)
