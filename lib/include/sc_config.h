@@ -29,8 +29,10 @@
 #define SC_WITH_GSENS 0
 #endif
 
-/* Number of filter states: the paper's 39 plus the optional groups. */
-#define SC_N_BASE_STATES 39
+/* Number of filter states: the paper's 39, two horizontal Earth-rate
+ * states that replace a linearised azimuth (MODEL-NOTES), and the optional
+ * groups. */
+#define SC_N_BASE_STATES 41
 #define SC_N_STATES \
     (SC_N_BASE_STATES + 3 * (SC_WITH_LEVER) + 9 * (SC_WITH_GSENS))
 

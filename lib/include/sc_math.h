@@ -62,6 +62,9 @@ sc_status_t sc_quat_normalize(sc_real_t q[4]);
 void sc_quat_to_dcm(const sc_real_t q[4], sc_real_t C[9]);
 /* Quaternion of a rotation vector phi (rad); exact, any magnitude. */
 void sc_quat_from_rotvec(const sc_real_t phi[3], sc_real_t q[4]);
+/* Quaternion of a rotation matrix C (b -> ref), Shepperd's method; the
+ * result is normalised with q[0] >= 0. SC_E_NAN if C is not finite. */
+sc_status_t sc_quat_from_dcm(const sc_real_t C[9], sc_real_t q[4]);
 /* v_ref = q v_body q* (out may not alias v) */
 void sc_quat_rotate(const sc_real_t q[4], const sc_real_t v[3], sc_real_t out[3]);
 

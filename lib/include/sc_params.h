@@ -2,8 +2,9 @@
  * sc_params.h - the calibration parameters: state layout, names, units and
  * the nominal grades' a priori sigmas (MODEL.md, INTERFACES.md).
  *
- * The filter state is x (attitude error, 3) followed by the sensor error
- * parameters. Inside the filter every state is kept in a scaled engineering
+ * The filter state is the computed frame's errors (attitude, horizontal
+ * Earth rate) followed by the sensor error parameters (the paper's 36 plus
+ * the optional groups). Inside the filter every state is kept in a scaled engineering
  * unit (mrad, mg, ppm, deg/h, ...) so that the U-D factors of a float32
  * build span a sensible range; `si_per_unit` converts to SI.
  */
@@ -12,19 +13,31 @@
 
 #include "sc_types.h"
 
-/* State indices (first element of each group). */
+/* State indices (first element of each group).
+ *
+ * The first SC_N_NAV states describe the computed frame, the rest are the
+ * sensor error parameters of MODEL.md:
+ *   att    attitude error x of the computed level frame (C' = (I + [x x]) C)
+ *   earth  error of the horizontal Earth rate as seen in the computed frame
+ *          (east, north). The computed frame's azimuth is never linearised:
+ *          instead of an azimuth angle, the filter estimates where the
+ *          horizontal Earth rate points (see docs/MODEL-NOTES.md), which keeps
+ *          the model exactly linear however large the initial azimuth error.
+ */
 enum {
-    SC_X_ATT = 0,           /* attitude error, reference axes, 3 */
-    SC_X_ACC_BIAS = 3,      /* 3 */
-    SC_X_ACC_GAMMA = 6,     /* xx, yx, yy, zx, zy, zz (lower triangle), 6 */
-    SC_X_GYRO_BIAS = 12,    /* 3 */
-    SC_X_GYRO_THETA = 15,   /* row-major, row = sensor, 9 */
-    SC_X_ACC_BIAS_TC = 24,  /* 3 */
-    SC_X_ACC_SCALE_TC = 27, /* 3 */
-    SC_X_GYRO_BIAS_TC = 30, /* 3 */
-    SC_X_GYRO_SCALE_TC = 33,/* 3 */
-    SC_X_GYRO_BIAS_TDOT = 36,/* 3 */
-    SC_X_END_BASE = 39
+    SC_X_ATT = 0,            /* attitude error, computed-frame axes E, N, U, 3 */
+    SC_X_EARTH = 3,          /* horizontal Earth rate error E, N, 2 */
+    SC_N_NAV = 5,            /* states describing the frame, reset on re-alignment */
+    SC_X_ACC_BIAS = 5,       /* 3 */
+    SC_X_ACC_GAMMA = 8,      /* xx, yx, yy, zx, zy, zz (lower triangle), 6 */
+    SC_X_GYRO_BIAS = 14,     /* 3 */
+    SC_X_GYRO_THETA = 17,    /* row-major, row = sensor, 9 */
+    SC_X_ACC_BIAS_TC = 26,   /* 3 */
+    SC_X_ACC_SCALE_TC = 29,  /* 3 */
+    SC_X_GYRO_BIAS_TC = 32,  /* 3 */
+    SC_X_GYRO_SCALE_TC = 35, /* 3 */
+    SC_X_GYRO_BIAS_TDOT = 38,/* 3 */
+    SC_X_END_BASE = 41
 };
 #if SC_WITH_LEVER
 #define SC_X_LEVER SC_X_END_BASE
@@ -37,7 +50,7 @@ enum {
 #endif
 
 /* Number of calibration parameters (states after the attitude error). */
-#define SC_N_PARAMS (SC_N_STATES - 3)
+#define SC_N_PARAMS (SC_N_STATES - SC_N_NAV)
 
 /* Nominal grades of MODEL.md. */
 typedef enum { SC_GRADE_NAV = 0, SC_GRADE_MEMS = 1, SC_GRADE_COUNT = 2 } sc_grade_t;

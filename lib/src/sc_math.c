@@ -130,3 +130,47 @@ void sc_quat_rotate(const sc_real_t q[4], const sc_real_t v[3], sc_real_t out[3]
     sc_quat_to_dcm(q, C);
     sc_mat3_mul_vec(C, v, out);
 }
+
+sc_status_t sc_quat_from_dcm(const sc_real_t C[9], sc_real_t q[4])
+{
+    const sc_real_t tr = C[0] + C[4] + C[8];
+    sc_real_t s;
+    int i;
+    for (i = 0; i < 9; i++) {
+        if (!sc_isfinite(C[i])) {
+            return SC_E_NAN;
+        }
+    }
+    /* pick the largest of 4 q0^2, 4 qi^2 to divide by (Shepperd) */
+    if (tr >= C[0] && tr >= C[4] && tr >= C[8]) {
+        s = sc_sqrt(SC_R(1.0) + tr) * SC_R(2.0);
+        q[0] = SC_R(0.25) * s;
+        q[1] = (C[7] - C[5]) / s;
+        q[2] = (C[2] - C[6]) / s;
+        q[3] = (C[3] - C[1]) / s;
+    } else if (C[0] >= C[4] && C[0] >= C[8]) {
+        s = sc_sqrt(SC_R(1.0) + C[0] - C[4] - C[8]) * SC_R(2.0);
+        q[0] = (C[7] - C[5]) / s;
+        q[1] = SC_R(0.25) * s;
+        q[2] = (C[1] + C[3]) / s;
+        q[3] = (C[2] + C[6]) / s;
+    } else if (C[4] >= C[8]) {
+        s = sc_sqrt(SC_R(1.0) + C[4] - C[0] - C[8]) * SC_R(2.0);
+        q[0] = (C[2] - C[6]) / s;
+        q[1] = (C[1] + C[3]) / s;
+        q[2] = SC_R(0.25) * s;
+        q[3] = (C[5] + C[7]) / s;
+    } else {
+        s = sc_sqrt(SC_R(1.0) + C[8] - C[0] - C[4]) * SC_R(2.0);
+        q[0] = (C[3] - C[1]) / s;
+        q[1] = (C[2] + C[6]) / s;
+        q[2] = (C[5] + C[7]) / s;
+        q[3] = SC_R(0.25) * s;
+    }
+    if (q[0] < SC_R(0.0)) {
+        for (i = 0; i < 4; i++) {
+            q[i] = -q[i];
+        }
+    }
+    return sc_quat_normalize(q);
+}

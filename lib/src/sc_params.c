@@ -19,6 +19,10 @@
 /* Attitude sigmas are placeholders: alignment sets the real ones. */
 static const sc_state_info_t k_states[SC_N_STATES] = {
     ROW3("att", "rad", "mrad", MRAD, SC_R(1.0), SC_R(10.0)),
+    /* horizontal Earth rate in the computed frame: a priori the whole
+     * horizontal rate (azimuth unknown); alignment sets the real values */
+    {"earth.e", "rad/s", "deg/h", DEGH, {SC_R(6.0), SC_R(6.0)}},
+    {"earth.n", "rad/s", "deg/h", DEGH, {SC_R(6.0), SC_R(6.0)}},
     ROW3("acc.bias", "m/s^2", "mg", MG, SC_R(1.0), SC_R(10.0)),
     {"acc.gamma.xx", "1", "ppm", PPM, {SC_R(300.0), SC_R(3000.0)}},
     {"acc.gamma.yx", "1", "ppm", PPM, {SC_R(300.0), SC_R(3000.0)}},

@@ -1,0 +1,120 @@
+/*
+ * sc_model.h - the calibration model: compensation of raw increments with
+ * the current estimates, the per-sample sums an interval needs, and the
+ * rows of F (attitude rows only) and H built from them (MODEL.md).
+ *
+ * Conventions. Instrument frame b, computed level frame c (E, N, U).
+ * C' (flat row-major [9]) maps b -> c. Parameter values p are kept in the
+ * internal units of sc_params.h (mg, ppm, deg/h, ...), indexed by state.
+ * The error state is dp = p_true - p_estimate; after compensation with the
+ * estimates the residual sensor errors are, to first order,
+ *     dw = Mg [ (dTheta + diag(ds_g dT_g)) w + db_g + db_g,tc dT_g + db_g,tdot dTdot_g + dGs f ]
+ *     df = Ma [ (dGamma + diag(ds_a dT_a)) f + db_a + db_a,tc dT_a ] + lever terms
+ * with Mg = (I + Theta^ + diag(s_g^ dT_g))^-1, Ma likewise (the estimates'
+ * own scale), so the Jacobians stay exact for the large MEMS errors too.
+ * Error dynamics in the computed frame (derivation: docs/MODEL-NOTES.md):
+ *     dx/dt = -u^ x x + C' dw + (du_E, du_N, 0)
+ * and the measurement of one interval [t0, t1] of length T:
+ *     z = (1/T) sum C' dv^ - f_ref = xbar x f_ref + (1/T) int C' df dt
+ * where xbar, the mean attitude error over the interval, equals
+ * x(t1) - int (t1 - t)/T C' dw dt: that correction (Bh below) keeps the
+ * interval-averaged measurement free of a half-interval lag.
+ *
+ * Cost: sc_model_acc_sample is about 100 multiply-adds (base groups);
+ * sc_model_build is O(n) with small constants. No state, no allocation.
+ */
+#ifndef SC_MODEL_H
+#define SC_MODEL_H
+
+#include "sc_types.h"
+#include "sc_params.h"
+
+/* Compensation terms built from the estimates and the temperatures. */
+typedef struct {
+    sc_real_t Mg[9], Eg[9];  /* (I + A_g)^-1 and (I + A_g)^-1 - I, gyros */
+    sc_real_t Ma[9], Ea[9];  /* the same for the accelerometers */
+    sc_real_t bg[3];         /* total gyro bias, rad/s (incl. temperature terms) */
+    sc_real_t ba[3];         /* total accelerometer bias, m/s^2 */
+#if SC_WITH_GSENS
+    sc_real_t Gs[9];         /* g-sensitivity, rad/s per m/s^2 */
+#endif
+#if SC_WITH_LEVER
+    sc_real_t lever[3];      /* m, instrument axes */
+#endif
+} sc_comp_t;
+
+/* Temperatures as the model uses them (deg C and C/s; dT = T - t_ref). */
+typedef struct {
+    sc_real_t dT_a[3];
+    sc_real_t dT_g[3];
+    sc_real_t Tdot_g[3];
+} sc_model_temps_t;
+
+/* Builds the compensation from estimates p[SC_N_STATES] (internal units).
+ * SC_E_NAN if the estimates are not finite or I + A is singular. */
+sc_status_t sc_model_comp(const sc_real_t p[SC_N_STATES], const sc_model_temps_t *t,
+                          sc_comp_t *out);
+
+/* Corrections to add to raw increments (dtheta_raw = counts * LSB, rad;
+ * dv_raw, m/s) over dt_s seconds so that raw + corr is the compensated
+ * increment. dw_prev is the previous compensated rate increment (lever arm
+ * only, may be NULL). */
+void sc_model_correction(const sc_comp_t *c, const sc_real_t dtheta_raw[3],
+                         const sc_real_t dv_raw[3], sc_real_t dt_s,
+                         sc_real_t corr_dtheta[3], sc_real_t corr_dv[3]);
+
+/* Per-interval sums. */
+typedef struct {
+    sc_real_t T;          /* interval length so far, s */
+    sc_real_t G0[9];      /* sum C' dt                        (b -> c) */
+    sc_real_t G1[27];     /* G1[3*(3l+j)+r] = sum C'[r][l] dtheta_j */
+    sc_real_t G0t[9];     /* sum C' dt tau     (tau = time since interval start) */
+    sc_real_t G1t[27];    /* sum C'[r][l] dtheta_j tau */
+    sc_real_t A1[27];     /* A1[3*(3l+j)+r] = sum C'[r][l] dv_j */
+#if SC_WITH_GSENS
+    sc_real_t A1t[27];
+#endif
+#if SC_WITH_LEVER
+    sc_real_t L[9];       /* sum C' ([dw x] + [w x]^2 dt)  (dw: rate change) */
+    sc_real_t w_prev[3];  /* previous compensated rate, rad/s */
+    int has_prev;
+#endif
+    int32_t n;            /* samples in the interval */
+} sc_model_acc_t;
+
+void sc_model_acc_reset(sc_model_acc_t *a);
+
+/* Adds one sample: C' at the sample's midpoint, compensated increments,
+ * dt_s its length. */
+void sc_model_acc_sample(sc_model_acc_t *a, const sc_real_t C[9],
+                         const sc_real_t dtheta[3], const sc_real_t dv[3], sc_real_t dt_s);
+
+/* The rows of one filter cycle. B is row-major 3 x (n - 3): the attitude
+ * rows of F for the states 3..n-1 over the interval (mrad per internal
+ * unit); A = I - [u^ x] T; H is row-major 3 x n (mg per internal unit);
+ * z in mg; r_mg2 the measurement variance per component (mg^2). */
+typedef struct {
+    sc_real_t A[9];
+    sc_real_t B[3 * (SC_N_STATES - 3)];
+    sc_real_t H[3 * SC_N_STATES];
+    sc_real_t z[3];
+    sc_real_t r_mg2;
+    sc_real_t q_att_mrad2; /* attitude process noise over the interval, mrad^2 */
+} sc_model_rows_t;
+
+typedef struct {
+    sc_real_t gravity;      /* m/s^2, f_ref = (0, 0, gravity) */
+    sc_real_t u_hat[3];     /* Earth rate used by the integrator, computed frame, rad/s */
+    sc_real_t gyro_arw;     /* rad/sqrt(s) */
+    sc_real_t acc_vrw;      /* (m/s)/sqrt(s) */
+    sc_real_t dv_lsb;       /* m/s per count (quantisation noise of the mean) */
+} sc_model_env_t;
+
+/* Builds A, B, H, z, r for the interval in `a` with velocity increment
+ * dv_ref (computed frame, m/s). SC_E_STATE for an empty interval,
+ * SC_E_NAN for non-finite inputs. */
+sc_status_t sc_model_build(const sc_model_acc_t *a, const sc_comp_t *c,
+                           const sc_model_temps_t *t, const sc_model_env_t *env,
+                           const sc_real_t dv_ref[3], sc_model_rows_t *out);
+
+#endif /* SC_MODEL_H */

@@ -1,0 +1,348 @@
+/*
+ * sc_model.c - compensation, per-sample sums and the F/H rows of one filter
+ * cycle. The equations are in sc_model.h and docs/MODEL-NOTES.md; this file
+ * says how the sums turn into columns.
+ */
+#include <string.h>
+#include "sc_model.h"
+#include "sc_math.h"
+
+#if SC_WITH_LEVER
+#error "SC_WITH_LEVER: the lever-arm group is not implemented yet"
+#endif
+
+#define NS SC_N_STATES
+#define NB (SC_N_STATES - 3)
+
+static sc_real_t si(int state)
+{
+    return sc_state_info(state)->si_per_unit;
+}
+
+/* out = (I + A)^-1 by the adjugate; SC_E_NAN if singular or not finite. */
+static sc_status_t inv_i_plus(const sc_real_t A[9], sc_real_t out[9])
+{
+    sc_real_t m[9], det;
+    int i;
+    for (i = 0; i < 9; i++) {
+        m[i] = A[i];
+    }
+    m[0] += SC_R(1.0);
+    m[4] += SC_R(1.0);
+    m[8] += SC_R(1.0);
+    out[0] = m[4] * m[8] - m[5] * m[7];
+    out[1] = m[2] * m[7] - m[1] * m[8];
+    out[2] = m[1] * m[5] - m[2] * m[4];
+    out[3] = m[5] * m[6] - m[3] * m[8];
+    out[4] = m[0] * m[8] - m[2] * m[6];
+    out[5] = m[2] * m[3] - m[0] * m[5];
+    out[6] = m[3] * m[7] - m[4] * m[6];
+    out[7] = m[1] * m[6] - m[0] * m[7];
+    out[8] = m[0] * m[4] - m[1] * m[3];
+    det = m[0] * out[0] + m[1] * out[3] + m[2] * out[6];
+    if (!sc_isfinite(det) || sc_fabs(det) < SC_R(0.5)) {
+        return SC_E_NAN; /* scale errors near -100 %: not a sensor */
+    }
+    for (i = 0; i < 9; i++) {
+        out[i] /= det;
+    }
+    return SC_OK;
+}
+
+sc_status_t sc_model_comp(const sc_real_t p[SC_N_STATES], const sc_model_temps_t *t,
+                          sc_comp_t *out)
+{
+    static const int gam_r[6] = {0, 1, 1, 2, 2, 2};
+    static const int gam_c[6] = {0, 0, 1, 0, 1, 2};
+    sc_real_t Ag[9], Aa[9];
+    sc_status_t st;
+    int i;
+    if (p == NULL || t == NULL || out == NULL) {
+        return SC_E_ARG;
+    }
+    for (i = 0; i < SC_N_STATES; i++) {
+        if (!sc_isfinite(p[i])) {
+            return SC_E_NAN;
+        }
+    }
+    for (i = 0; i < 9; i++) {
+        Ag[i] = p[SC_X_GYRO_THETA + i] * si(SC_X_GYRO_THETA + i);
+        Aa[i] = SC_R(0.0);
+    }
+    for (i = 0; i < 6; i++) {
+        Aa[3 * gam_r[i] + gam_c[i]] = p[SC_X_ACC_GAMMA + i] * si(SC_X_ACC_GAMMA + i);
+    }
+    for (i = 0; i < 3; i++) {
+        Ag[4 * i] += p[SC_X_GYRO_SCALE_TC + i] * si(SC_X_GYRO_SCALE_TC + i) * t->dT_g[i];
+        Aa[4 * i] += p[SC_X_ACC_SCALE_TC + i] * si(SC_X_ACC_SCALE_TC + i) * t->dT_a[i];
+        out->bg[i] = p[SC_X_GYRO_BIAS + i] * si(SC_X_GYRO_BIAS + i)
+                   + p[SC_X_GYRO_BIAS_TC + i] * si(SC_X_GYRO_BIAS_TC + i) * t->dT_g[i]
+                   + p[SC_X_GYRO_BIAS_TDOT + i] * si(SC_X_GYRO_BIAS_TDOT + i) * t->Tdot_g[i];
+        out->ba[i] = p[SC_X_ACC_BIAS + i] * si(SC_X_ACC_BIAS + i)
+                   + p[SC_X_ACC_BIAS_TC + i] * si(SC_X_ACC_BIAS_TC + i) * t->dT_a[i];
+    }
+    st = inv_i_plus(Ag, out->Mg);
+    if (st != SC_OK) {
+        return st;
+    }
+    st = inv_i_plus(Aa, out->Ma);
+    if (st != SC_OK) {
+        return st;
+    }
+    /* E = M - I = -A M, formed directly so that float keeps its digits */
+    sc_mat3_mul(Ag, out->Mg, out->Eg);
+    sc_mat3_mul(Aa, out->Ma, out->Ea);
+    for (i = 0; i < 9; i++) {
+        out->Eg[i] = -out->Eg[i];
+        out->Ea[i] = -out->Ea[i];
+    }
+#if SC_WITH_GSENS
+    for (i = 0; i < 9; i++) {
+        out->Gs[i] = p[SC_X_GYRO_GSENS + i] * si(SC_X_GYRO_GSENS + i);
+    }
+#endif
+    for (i = 0; i < 3; i++) {
+        if (!sc_isfinite(out->bg[i]) || !sc_isfinite(out->ba[i])) {
+            return SC_E_NAN;
+        }
+    }
+    return SC_OK;
+}
+
+void sc_model_correction(const sc_comp_t *c, const sc_real_t dtheta_raw[3],
+                         const sc_real_t dv_raw[3], sc_real_t dt_s,
+                         sc_real_t corr_dtheta[3], sc_real_t corr_dv[3])
+{
+    sc_real_t e[3], m[3], b[3];
+    int i;
+    /* dv^ = Ma (dv' - ba dt) = dv' + Ea dv' - Ma ba dt */
+    for (i = 0; i < 3; i++) {
+        b[i] = c->ba[i] * dt_s;
+    }
+    sc_mat3_mul_vec(c->Ea, dv_raw, e);
+    sc_mat3_mul_vec(c->Ma, b, m);
+    for (i = 0; i < 3; i++) {
+        corr_dv[i] = e[i] - m[i];
+    }
+    /* dtheta^ = Mg (dtheta' - bg dt - Gs dv^) */
+    for (i = 0; i < 3; i++) {
+        b[i] = c->bg[i] * dt_s;
+    }
+#if SC_WITH_GSENS
+    {
+        sc_real_t dvc[3], g[3];
+        for (i = 0; i < 3; i++) {
+            dvc[i] = dv_raw[i] + corr_dv[i];
+        }
+        sc_mat3_mul_vec(c->Gs, dvc, g);
+        for (i = 0; i < 3; i++) {
+            b[i] += g[i];
+        }
+    }
+#endif
+    sc_mat3_mul_vec(c->Eg, dtheta_raw, e);
+    sc_mat3_mul_vec(c->Mg, b, m);
+    for (i = 0; i < 3; i++) {
+        corr_dtheta[i] = e[i] - m[i];
+    }
+}
+
+void sc_model_acc_reset(sc_model_acc_t *a)
+{
+    memset(a, 0, sizeof *a);
+}
+
+void sc_model_acc_sample(sc_model_acc_t *a, const sc_real_t C[9],
+                         const sc_real_t dtheta[3], const sc_real_t dv[3], sc_real_t dt_s)
+{
+    const sc_real_t tau = a->T + SC_R(0.5) * dt_s; /* sample midpoint */
+    int l, j, r;
+    for (r = 0; r < 9; r++) {
+        a->G0[r] += C[r] * dt_s;
+        a->G0t[r] += C[r] * dt_s * tau;
+    }
+    for (l = 0; l < 3; l++) {
+        for (j = 0; j < 3; j++) {
+            sc_real_t *g1 = &a->G1[3 * (3 * l + j)];
+            sc_real_t *g1t = &a->G1t[3 * (3 * l + j)];
+            sc_real_t *a1 = &a->A1[3 * (3 * l + j)];
+            const sc_real_t wj = dtheta[j], fj = dv[j], wjt = dtheta[j] * tau;
+            for (r = 0; r < 3; r++) {
+                const sc_real_t crl = C[3 * r + l];
+                g1[r] += crl * wj;
+                g1t[r] += crl * wjt;
+                a1[r] += crl * fj;
+#if SC_WITH_GSENS
+                a->A1t[3 * (3 * l + j) + r] += crl * fj * tau;
+#endif
+            }
+        }
+    }
+    a->T += dt_s;
+    a->n++;
+}
+
+/* col[r] = sum_l S[3*(3l+j)+r] M[l][i] : the column of a (l, j) sum
+ * pushed through the compensation matrix M for sensor axis i. */
+static void through_m(const sc_real_t S[27], const sc_real_t M[9], int i, int j,
+                      sc_real_t col[3])
+{
+    int l, r;
+    for (r = 0; r < 3; r++) {
+        col[r] = SC_R(0.0);
+    }
+    for (l = 0; l < 3; l++) {
+        const sc_real_t m = M[3 * l + i];
+        for (r = 0; r < 3; r++) {
+            col[r] += S[3 * (3 * l + j) + r] * m;
+        }
+    }
+}
+
+/* col[r] = sum_l G0[r][l] M[l][i] */
+static void g0_through_m(const sc_real_t G0[9], const sc_real_t M[9], int i, sc_real_t col[3])
+{
+    int r;
+    for (r = 0; r < 3; r++) {
+        col[r] = G0[3 * r + 0] * M[i] + G0[3 * r + 1] * M[3 + i] + G0[3 * r + 2] * M[6 + i];
+    }
+}
+
+/* Sets the gyro-driven column of state k: attitude rows of F (b, rad per SI
+ * unit) and the half-interval correction of H (bt = tau-weighted sum). */
+static void put_gyro(sc_model_rows_t *o, int k, const sc_real_t b[3], const sc_real_t bt[3],
+                     sc_real_t T, sc_real_t g_mg_per_rad)
+{
+    const sc_real_t s = si(k);
+    const sc_real_t to_mrad = s / SC_R(1e-3);
+    sc_real_t bh[3];
+    int r;
+    for (r = 0; r < 3; r++) {
+        o->B[r * NB + (k - 3)] = b[r] * to_mrad;
+        bh[r] = (b[r] - bt[r] / T) * s; /* rad per internal unit */
+    }
+    /* z += -(Bh dp) x f_ref: E row gets -g bh_N, N row gets +g bh_E */
+    o->H[0 * NS + k] += -g_mg_per_rad * bh[1];
+    o->H[1 * NS + k] += g_mg_per_rad * bh[0];
+}
+
+sc_status_t sc_model_build(const sc_model_acc_t *a, const sc_comp_t *c,
+                           const sc_model_temps_t *t, const sc_model_env_t *env,
+                           const sc_real_t dv_ref[3], sc_model_rows_t *o)
+{
+    static const int gam_r[6] = {0, 1, 1, 2, 2, 2};
+    static const int gam_c[6] = {0, 0, 1, 0, 1, 2};
+    const sc_real_t mg = si(SC_X_ACC_BIAS);
+    sc_real_t T, g_mg_per_rad, col[3], colt[3], bcol[3][3], bcolt[3][3], acol[3];
+    int i, j, r;
+    if (a == NULL || c == NULL || t == NULL || env == NULL || dv_ref == NULL || o == NULL) {
+        return SC_E_ARG;
+    }
+    if (a->n <= 0 || !(a->T > SC_R(0.0))) {
+        return SC_E_STATE;
+    }
+    T = a->T;
+    g_mg_per_rad = env->gravity / mg;
+    memset(o, 0, sizeof *o);
+
+    /* A = I - [u^ x] T */
+    sc_mat3_skew(env->u_hat, o->A);
+    for (i = 0; i < 9; i++) {
+        o->A[i] = -o->A[i] * T;
+    }
+    o->A[0] += SC_R(1.0);
+    o->A[4] += SC_R(1.0);
+    o->A[8] += SC_R(1.0);
+
+    /* Attitude columns of H: z = x x f_ref -> E: +g x_N, N: -g x_E */
+    o->H[0 * NS + SC_X_ATT + 1] = g_mg_per_rad * si(SC_X_ATT + 1);
+    o->H[1 * NS + SC_X_ATT + 0] = -g_mg_per_rad * si(SC_X_ATT + 0);
+
+    /* Horizontal Earth-rate error: dx/dt += du (rad/s per rad/s) */
+    for (i = 0; i < 2; i++) {
+        sc_real_t b[3] = {0, 0, 0}, bt[3] = {0, 0, 0};
+        b[i] = T;
+        bt[i] = SC_R(0.5) * T * T;
+        put_gyro(o, SC_X_EARTH + i, b, bt, T, g_mg_per_rad);
+    }
+
+    /* Gyro groups */
+    for (i = 0; i < 3; i++) {
+        g0_through_m(a->G0, c->Mg, i, bcol[i]);
+        g0_through_m(a->G0t, c->Mg, i, bcolt[i]);
+        put_gyro(o, SC_X_GYRO_BIAS + i, bcol[i], bcolt[i], T, g_mg_per_rad);
+        for (r = 0; r < 3; r++) {
+            col[r] = bcol[i][r] * t->dT_g[i];
+            colt[r] = bcolt[i][r] * t->dT_g[i];
+        }
+        put_gyro(o, SC_X_GYRO_BIAS_TC + i, col, colt, T, g_mg_per_rad);
+        for (r = 0; r < 3; r++) {
+            col[r] = bcol[i][r] * t->Tdot_g[i];
+            colt[r] = bcolt[i][r] * t->Tdot_g[i];
+        }
+        put_gyro(o, SC_X_GYRO_BIAS_TDOT + i, col, colt, T, g_mg_per_rad);
+        for (j = 0; j < 3; j++) {
+            through_m(a->G1, c->Mg, i, j, col);
+            through_m(a->G1t, c->Mg, i, j, colt);
+            put_gyro(o, SC_X_GYRO_THETA + 3 * i + j, col, colt, T, g_mg_per_rad);
+            if (i == j) {
+                for (r = 0; r < 3; r++) {
+                    col[r] *= t->dT_g[i];
+                    colt[r] *= t->dT_g[i];
+                }
+                put_gyro(o, SC_X_GYRO_SCALE_TC + i, col, colt, T, g_mg_per_rad);
+            }
+#if SC_WITH_GSENS
+            through_m(a->A1, c->Mg, i, j, col);
+            through_m(a->A1t, c->Mg, i, j, colt);
+            put_gyro(o, SC_X_GYRO_GSENS + 3 * i + j, col, colt, T, g_mg_per_rad);
+#endif
+        }
+    }
+
+    /* Accelerometer groups: H = (1/T) sum C' Ma J, in mg per internal unit */
+    for (i = 0; i < 3; i++) {
+        g0_through_m(a->G0, c->Ma, i, acol);
+        for (r = 0; r < 3; r++) {
+            o->H[r * NS + SC_X_ACC_BIAS + i] = acol[r] / T * si(SC_X_ACC_BIAS + i) / mg;
+            o->H[r * NS + SC_X_ACC_BIAS_TC + i] =
+                acol[r] / T * t->dT_a[i] * si(SC_X_ACC_BIAS_TC + i) / mg;
+        }
+    }
+    for (i = 0; i < 6; i++) {
+        const int ri = gam_r[i], cj = gam_c[i];
+        through_m(a->A1, c->Ma, ri, cj, acol);
+        for (r = 0; r < 3; r++) {
+            o->H[r * NS + SC_X_ACC_GAMMA + i] = acol[r] / T * si(SC_X_ACC_GAMMA + i) / mg;
+            if (ri == cj) {
+                o->H[r * NS + SC_X_ACC_SCALE_TC + ri] =
+                    acol[r] / T * t->dT_a[ri] * si(SC_X_ACC_SCALE_TC + ri) / mg;
+            }
+        }
+    }
+
+    /* Measurement and its noise */
+    o->z[0] = dv_ref[0] / T / mg;
+    o->z[1] = dv_ref[1] / T / mg;
+    o->z[2] = (dv_ref[2] / T - env->gravity) / mg;
+    o->r_mg2 = (env->acc_vrw * env->acc_vrw / T
+                + env->dv_lsb * env->dv_lsb / (SC_R(6.0) * T * T)) / (mg * mg);
+    o->q_att_mrad2 = env->gyro_arw * env->gyro_arw * T / (si(SC_X_ATT) * si(SC_X_ATT));
+
+    for (i = 0; i < 3; i++) {
+        if (!sc_isfinite(o->z[i])) {
+            return SC_E_NAN;
+        }
+    }
+    for (i = 0; i < 3 * NB; i++) {
+        if (!sc_isfinite(o->B[i])) {
+            return SC_E_NAN;
+        }
+    }
+    for (i = 0; i < 3 * NS; i++) {
+        if (!sc_isfinite(o->H[i])) {
+            return SC_E_NAN;
+        }
+    }
+    return SC_OK;
+}
