@@ -1,0 +1,233 @@
+/*
+ * sc_calib.h - the public API of selfcal: calibrate an IMU on a rough
+ * single-axis turntable with a horizontal axis, using no turntable data, in
+ * one run while its temperature changes (MODEL.md).
+ *
+ * Use (one sc_calib_t per unit, caller-allocated, no heap, no globals):
+ *
+ *     static sc_calib_t cal;                  // sizeof(sc_calib_t): sc_calib_sizeof()
+ *     sc_config_t cfg;
+ *     sc_config_default(&cfg, SC_GRADE_NAV);
+ *     cfg.dtheta_lsb = 1e-7f; cfg.dv_lsb = 1e-6f; ...  // from the IMU's data sheet
+ *     sc_init(&cal, &cfg);
+ *     // IMU interrupt / task, every sample:
+ *     sc_push_imu(&cal, utime_us, seq, dtheta_counts, dv_counts, status);
+ *     // temperature task, every reading:
+ *     sc_push_temperature(&cal, utime_us, temp_counts, invalid_mask);
+ *     // the scheduler, whenever sc_pending(&cal) says a filter cycle is due:
+ *     sc_step(&cal);
+ *     // at the end (or at any time):
+ *     sc_get_result(&cal, &result);           // estimates, sigmas, counters
+ *
+ * Timing: sc_push_imu does intake, compensation, strapdown and the model's
+ * sums (bounded, ~1,500 instructions on a Cortex-M4F). Every filter_period_us
+ * an interval is closed and latched; sc_step then does the filter cycle
+ * (time update, three measurement updates, feedback; bounded, a few tens of
+ * thousands of instructions). If the caller is late and the latch is still
+ * full when the next interval would close, the open interval simply grows
+ * (no data is lost; the late cycle is counted).
+ *
+ * Every function returns SC_OK or a negative sc_status_t. Bad input never
+ * crashes and never corrupts the filter: it is rejected and counted in
+ * sc_counters_t (sc_get_result).
+ */
+#ifndef SC_CALIB_H
+#define SC_CALIB_H
+
+#include "sc_types.h"
+#include "sc_params.h"
+#include "sc_ud.h"
+#include "sc_model.h"
+#include "sc_align.h"
+#include "sc_thermal.h"
+#include "sc_strapdown.h"
+
+/* status bits of an IMU sample (INTERFACES.md imu_raw_t.status) */
+#define SC_IMU_GYRO_SAT 0x1u
+#define SC_IMU_ACC_SAT 0x2u
+#define SC_IMU_FAULT 0x4u
+
+/* Parameter groups (bit mask of sc_config_t.groups). A group that is not
+ * estimated is held at its configured value (zero by default). */
+#define SC_GROUP_ACC_BIAS 0x001u
+#define SC_GROUP_ACC_GAMMA 0x002u
+#define SC_GROUP_GYRO_BIAS 0x004u
+#define SC_GROUP_GYRO_THETA 0x008u
+#define SC_GROUP_ACC_BIAS_TC 0x010u
+#define SC_GROUP_ACC_SCALE_TC 0x020u
+#define SC_GROUP_GYRO_BIAS_TC 0x040u
+#define SC_GROUP_GYRO_SCALE_TC 0x080u
+#define SC_GROUP_GYRO_BIAS_TDOT 0x100u
+#define SC_GROUP_GYRO_GSENS 0x200u
+#define SC_GROUP_ALL 0x3FFu
+
+typedef struct {
+    sc_grade_t grade;           /* nominal a priori model (MODEL.md) */
+    /* the sensor stream (imu_config_t) */
+    sc_real_t sample_rate_hz;   /* nominal IMU rate (default 100) */
+    sc_real_t dtheta_lsb;       /* rad per count, high part */
+    sc_real_t dtheta_lsb_lo;    /* low part: exact LSB = hi + lo (0 if exact) */
+    sc_real_t dv_lsb;           /* m/s per count */
+    sc_real_t temp_lsb_c;       /* deg C per count (default 1/256) */
+    sc_real_t latitude_rad;
+    sc_real_t gravity;          /* local g, m/s^2 */
+    sc_real_t t_ref_c;          /* reference temperature (default 25 C) */
+    /* the filter */
+    int32_t filter_period_us;   /* default 100000 (10 Hz) */
+    uint32_t groups;            /* estimated groups (default SC_GROUP_ALL) */
+    sc_real_t sigma0[SC_N_STATES]; /* a priori sigmas, internal units (sc_params.h) */
+    sc_real_t p0[SC_N_STATES];  /* a priori values (e.g. a previous result), internal */
+    sc_real_t gyro_arw;         /* rad/sqrt(s) */
+    sc_real_t acc_vrw;          /* (m/s)/sqrt(s) */
+    sc_real_t gate_chi2;        /* innovation gate per component (default 25 = 5 sigma) */
+    int gyrocompass;            /* 1: initial azimuth from the Earth rate (nav) */
+    int32_t align_s;            /* static time needed before the filter starts (default 10) */
+    int32_t max_bridge;         /* lost samples bridged by interpolation (default 5) */
+    sc_real_t max_rate;         /* rad/s, larger increments are absurd (default 20) */
+    sc_real_t max_accel;        /* m/s^2, larger increments are absurd (default 200) */
+    sc_thermal_config_t thermal;
+} sc_config_t;
+
+/* Fills cfg with the defaults of a grade (sample rate 100 Hz, LSBs of
+ * MODEL.md, latitude 55.75 deg, g 9.8155). */
+sc_status_t sc_config_default(sc_config_t *cfg, sc_grade_t grade);
+
+/* What was rejected and why; nothing is silently lost. */
+typedef struct {
+    uint32_t samples;           /* IMU samples offered */
+    uint32_t used;              /* integrated */
+    uint32_t lost;              /* seq gaps (samples that never arrived) */
+    uint32_t bridged;           /* lost or rejected samples bridged by interpolation */
+    uint32_t rej_status;        /* saturation / fault flags */
+    uint32_t rej_duplicate;     /* repeated seq */
+    uint32_t rej_order;         /* seq or utime going backward */
+    uint32_t rej_range;         /* absurd counts */
+    uint32_t time_anomalies;    /* utime step inconsistent with seq (nominal dt used) */
+    uint32_t realignments;      /* attitude lost (long gap), re-aligned */
+    uint32_t cycles;            /* filter cycles run */
+    uint32_t late_cycles;       /* intervals stretched because sc_step was late */
+    uint32_t meas_used;         /* scalar measurements used */
+    uint32_t meas_rejected;     /* scalar measurements rejected by the gate */
+    uint32_t numeric_errors;    /* filter operations refused (health) */
+    uint32_t temp_substituted;  /* cycles where a temperature channel was substituted */
+    uint32_t no_temperature;    /* cycles run without any valid temperature */
+} sc_counters_t;
+
+typedef enum {
+    SC_PHASE_WAIT_STATIC = 0,   /* waiting for a static period to align */
+    SC_PHASE_RUNNING = 1        /* calibrating */
+} sc_phase_t;
+
+typedef struct {
+    sc_phase_t phase;
+    int n;                          /* SC_N_PARAMS */
+    sc_real_t value[SC_N_PARAMS];   /* SI */
+    sc_real_t sigma[SC_N_PARAMS];   /* SI */
+    sc_real_t sigma0[SC_N_PARAMS];  /* SI */
+    const char *name[SC_N_PARAMS];  /* INTERFACES.md names */
+    const char *unit[SC_N_PARAMS];  /* SI unit strings */
+    sc_real_t t_ref_c;
+    sc_real_t duration_s;           /* time covered by used samples */
+    sc_real_t att_sigma_rad[3];     /* attitude error sigma, E N U */
+    sc_real_t earth_h[2];           /* horizontal Earth rate in the computed frame, rad/s */
+    sc_real_t earth_sigma[2];
+    sc_counters_t counters;
+    sc_thermal_stats_t thermal;
+} sc_result_t;
+
+typedef struct {
+    sc_config_t cfg;
+    sc_phase_t phase;
+    /* the filter */
+    sc_ud_t ud;
+    sc_real_t p[SC_N_STATES];       /* estimates applied, internal units (att/earth: 0) */
+    sc_real_t x[SC_N_STATES];       /* filter mean: not yet applied part */
+    sc_real_t delta_pending[SC_N_STATES]; /* applied when the latched interval closed */
+    sc_real_t u_hat[3];             /* the filter's Earth rate, computed frame, rad/s */
+    sc_real_t u_sd[3];              /* the Earth rate the integrator removes itself */
+    sc_real_t C_prev[9];            /* C' of the previous sample */
+    sc_ud_struct_ws_t ws;
+    sc_model_rows_t rows;
+    /* intake */
+    int64_t last_utime_us;
+    int64_t t0_us;
+    int64_t interval_start_us;
+    int32_t last_seq;
+    int32_t have_last;
+    int32_t last_dth[3], last_dv[3]; /* last good sample, for bridging */
+    int32_t nominal_dt_us;
+    sc_real_t duration_s;
+    /* parts */
+    sc_align_t align;
+    sc_thermal_t thermal;
+    sc_strapdown_t sd;
+    sc_comp_t comp;
+    sc_model_temps_t temps;
+    int32_t temps_substituted;
+    int32_t temps_missing;
+    sc_model_acc_t acc;
+    /* the latched interval, waiting for sc_step */
+    int32_t pending;
+    sc_model_acc_t acc_latched;
+    sc_real_t dv_ref_latched[3];
+    sc_model_temps_t temps_latched;
+    sc_comp_t comp_latched;
+    sc_real_t u_hat_latched[3];
+    sc_counters_t cnt;
+} sc_calib_t;
+
+/* sizeof(sc_calib_t) for callers that cannot see the build's options. */
+size_t sc_calib_sizeof(void);
+
+/* Initialises a calibration. SC_E_ARG for an invalid configuration. */
+sc_status_t sc_init(sc_calib_t *c, const sc_config_t *cfg);
+
+/* One IMU sample: utime (end of the sample interval, us), seq (+1 per
+ * sample), increments in counts, status bits SC_IMU_*. Returns SC_OK when
+ * integrated (or used for alignment), SC_E_REJECTED when rejected (counted),
+ * SC_E_ARG for NULL pointers. */
+sc_status_t sc_push_imu(sc_calib_t *c, int64_t utime_us, int32_t seq,
+                        const int32_t dtheta_counts[3], const int32_t dv_counts[3],
+                        uint32_t status);
+
+/* One temperature reading: counts of accel x,y,z then gyro x,y,z; bit i of
+ * invalid_mask set = channel i invalid. */
+sc_status_t sc_push_temperature(sc_calib_t *c, int64_t utime_us, const int16_t counts[6],
+                                uint32_t invalid_mask);
+
+/* 1 when a filter cycle is latched and sc_step should run. */
+int sc_pending(const sc_calib_t *c);
+
+/* Runs the latched filter cycle, if any (SC_OK also when none is pending). */
+sc_status_t sc_step(sc_calib_t *c);
+
+/* Estimates, sigmas, a priori sigmas, names and units (SI), counters. */
+sc_status_t sc_get_result(const sc_calib_t *c, sc_result_t *r);
+
+/* Navigation mode: the coefficients of a result applied to raw data. */
+typedef struct {
+    sc_real_t p[SC_N_STATES];   /* internal units, as sc_calib_t.p */
+    sc_real_t t_ref_c;
+} sc_coeffs_t;
+
+sc_status_t sc_coeffs_from_calib(const sc_calib_t *c, sc_coeffs_t *out);
+
+/* Compensated increments (rad, m/s) from raw counts over dt_s seconds at
+ * temperatures temp_c[6] and rates temp_rate_c_s[6] (accel x,y,z, gyro x,y,z). */
+sc_status_t sc_compensate(const sc_coeffs_t *k, const sc_real_t dtheta_lsb,
+                          const sc_real_t dv_lsb, const int32_t dtheta_counts[3],
+                          const int32_t dv_counts[3], sc_real_t dt_s,
+                          const sc_real_t temp_c[6], const sc_real_t temp_rate_c_s[6],
+                          sc_real_t dtheta_out[3], sc_real_t dv_out[3]);
+
+/* Checkpoint: the whole state, versioned, with a CRC-32. */
+#define SC_CHECKPOINT_MAGIC 0x53434B50u /* "SCKP" */
+#define SC_CHECKPOINT_VERSION 1u
+size_t sc_checkpoint_size(void);
+/* Writes sc_checkpoint_size() bytes; SC_E_ARG if cap is smaller. */
+sc_status_t sc_checkpoint_save(const sc_calib_t *c, uint8_t *buf, size_t cap, size_t *len);
+/* SC_E_FORMAT (wrong magic, version, size or build), SC_E_CRC (corrupted);
+ * c is untouched on error. */
+sc_status_t sc_checkpoint_load(sc_calib_t *c, const uint8_t *buf, size_t len);
+
+#endif /* SC_CALIB_H */

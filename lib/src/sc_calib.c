@@ -1,0 +1,791 @@
+/*
+ * sc_calib.c - the orchestrator behind the public API (sc_calib.h):
+ * intake checks -> alignment -> compensation + strapdown + model sums ->
+ * latched interval -> filter cycle -> feedback at the next interval
+ * boundary.
+ *
+ * Feedback timing (why the filter's mean is not simply zeroed): an
+ * interval is compensated with the estimates in force when it started, and
+ * its filter cycle may run at any time during the next interval. So the
+ * estimates are applied to the integrator and the compensation only at an
+ * interval boundary, the amount applied (delta) is remembered with the
+ * interval being latched, and the cycle that processes that interval
+ * predicts and updates the mean relative to the old estimates and only then
+ * subtracts delta. The mean stays small (it is the not-yet-applied part),
+ * the bookkeeping is exact whatever the caller's timing.
+ */
+#include <string.h>
+#include "sc_calib.h"
+#include "sc_math.h"
+
+#define NS SC_N_STATES
+#define MRAD SC_R(1e-3)
+#define DEGH SC_R(4.84813681109536e-6)
+
+/* ---------------------------------------------------------------- config */
+
+sc_status_t sc_config_default(sc_config_t *cfg, sc_grade_t grade)
+{
+    sc_grade_noise_t nz;
+    int i;
+    if (cfg == NULL || sc_grade_noise(grade, &nz) != SC_OK) {
+        return SC_E_ARG;
+    }
+    memset(cfg, 0, sizeof *cfg);
+    cfg->grade = grade;
+    cfg->sample_rate_hz = SC_R(100.0);
+    cfg->dtheta_lsb = (sc_real_t)1e-7;
+    cfg->dtheta_lsb_lo = (sc_real_t)(1e-7 - (double)(sc_real_t)1e-7);
+    cfg->dv_lsb = (sc_real_t)1e-6;
+    cfg->temp_lsb_c = SC_R(1.0) / SC_R(256.0);
+    cfg->latitude_rad = SC_R(0.97302106); /* 55.75 deg */
+    cfg->gravity = SC_R(9.8155);
+    cfg->t_ref_c = SC_R(25.0);
+    cfg->filter_period_us = 100000;
+    cfg->groups = SC_GROUP_ALL;
+    for (i = 0; i < NS; i++) {
+        cfg->sigma0[i] = sc_state_info(i)->sigma0[grade];
+        cfg->p0[i] = SC_R(0.0);
+    }
+    /* Levelling leaves a tilt of about bias / g: a priori well above it. */
+    cfg->sigma0[SC_X_ATT + 0] = cfg->sigma0[SC_X_ATT + 1] =
+        grade == SC_GRADE_NAV ? SC_R(5.0) : SC_R(30.0);
+    cfg->sigma0[SC_X_ATT + 2] = SC_R(0.01); /* azimuth: defines the frame */
+    cfg->gyro_arw = nz.gyro_arw;
+    cfg->acc_vrw = nz.acc_vrw;
+    cfg->gate_chi2 = SC_R(25.0);
+    cfg->gyrocompass = grade == SC_GRADE_NAV;
+    cfg->align_s = 10;
+    cfg->max_bridge = 5;
+    cfg->max_rate = SC_R(20.0);
+    cfg->max_accel = SC_R(200.0);
+    return sc_thermal_config_default(&cfg->thermal);
+}
+
+size_t sc_calib_sizeof(void)
+{
+    return sizeof(sc_calib_t);
+}
+
+/* Which group a parameter state belongs to (bit of SC_GROUP_*). */
+static uint32_t group_of(int k)
+{
+    if (k < SC_X_ACC_GAMMA) return SC_GROUP_ACC_BIAS;
+    if (k < SC_X_GYRO_BIAS) return SC_GROUP_ACC_GAMMA;
+    if (k < SC_X_GYRO_THETA) return SC_GROUP_GYRO_BIAS;
+    if (k < SC_X_ACC_BIAS_TC) return SC_GROUP_GYRO_THETA;
+    if (k < SC_X_ACC_SCALE_TC) return SC_GROUP_ACC_BIAS_TC;
+    if (k < SC_X_GYRO_BIAS_TC) return SC_GROUP_ACC_SCALE_TC;
+    if (k < SC_X_GYRO_SCALE_TC) return SC_GROUP_GYRO_BIAS_TC;
+    if (k < SC_X_GYRO_BIAS_TDOT) return SC_GROUP_GYRO_SCALE_TC;
+    if (k < SC_X_END_BASE) return SC_GROUP_GYRO_BIAS_TDOT;
+    return SC_GROUP_GYRO_GSENS;
+}
+
+static int estimated(const sc_calib_t *c, int k)
+{
+    return k < SC_N_NAV || (c->cfg.groups & group_of(k)) != 0u;
+}
+
+/* ------------------------------------------------------------------ init */
+
+sc_status_t sc_init(sc_calib_t *c, const sc_config_t *cfg)
+{
+    sc_align_cfg_t ac;
+    sc_real_t var[NS];
+    sc_real_t dt;
+    sc_status_t st;
+    int i;
+    if (c == NULL || cfg == NULL) {
+        return SC_E_ARG;
+    }
+    if (!(cfg->sample_rate_hz >= SC_R(1.0)) || !(cfg->sample_rate_hz <= SC_R(100000.0))
+        || !(cfg->dtheta_lsb > SC_R(0.0)) || !(cfg->dv_lsb > SC_R(0.0))
+        || !(cfg->gravity > SC_R(1.0)) || !(cfg->gravity < SC_R(20.0))
+        || !(sc_fabs(cfg->latitude_rad) <= SC_R(1.5707964))
+        || cfg->filter_period_us < 1000 || cfg->align_s < 1 || cfg->max_bridge < 0
+        || !(cfg->gate_chi2 >= SC_R(0.0)) || !sc_isfinite(cfg->t_ref_c)) {
+        return SC_E_ARG;
+    }
+    for (i = 0; i < NS; i++) {
+        if (!(cfg->sigma0[i] > SC_R(0.0)) || !sc_isfinite(cfg->sigma0[i])
+            || !sc_isfinite(cfg->p0[i])) {
+            return SC_E_ARG;
+        }
+    }
+    memset(c, 0, sizeof *c);
+    c->cfg = *cfg;
+    dt = SC_R(1.0) / cfg->sample_rate_hz;
+    c->nominal_dt_us = (int32_t)(SC_R(1e6) * dt + SC_R(0.5));
+    ac.block_len = (int32_t)(cfg->sample_rate_hz / SC_R(10.0) + SC_R(0.5));
+    if (ac.block_len < 1) {
+        ac.block_len = 1;
+    }
+    ac.blocks_needed = (int32_t)((sc_real_t)cfg->align_s * cfg->sample_rate_hz
+                                 / (sc_real_t)ac.block_len + SC_R(0.5));
+    ac.rate_thr = SC_R(0.0087266); /* 0.5 deg/s */
+    ac.g_tol = SC_R(0.05) * cfg->gravity;
+    ac.jitter_thr = SC_R(0.01) * cfg->gravity;
+    ac.gravity = cfg->gravity;
+    ac.dtheta_lsb = cfg->dtheta_lsb;
+    ac.dv_lsb = cfg->dv_lsb;
+    ac.dt_s = dt;
+    st = sc_align_init(&c->align, &ac);
+    if (st != SC_OK) {
+        return st;
+    }
+    st = sc_thermal_init(&c->thermal, &cfg->thermal);
+    if (st != SC_OK) {
+        return st;
+    }
+    for (i = 0; i < NS; i++) {
+        /* a group held fixed keeps a negligible variance and no columns */
+        const sc_real_t s = estimated(c, i) ? cfg->sigma0[i] : cfg->sigma0[i] * SC_R(1e-6);
+        var[i] = s * s;
+        c->p[i] = i < SC_N_NAV ? SC_R(0.0) : cfg->p0[i];
+    }
+    st = sc_ud_init_diag(&c->ud, NS, var);
+    if (st != SC_OK) {
+        return st;
+    }
+    c->phase = SC_PHASE_WAIT_STATIC;
+    return SC_OK;
+}
+
+/* -------------------------------------------------------------- helpers */
+
+static void query_temps(sc_calib_t *c, int64_t t_us, sc_model_temps_t *t)
+{
+    sc_thermal_out_t o;
+    int i;
+    if (sc_thermal_query(&c->thermal, t_us, &o) != SC_OK) {
+        /* no valid temperature yet: the reference temperature, counted */
+        for (i = 0; i < 3; i++) {
+            t->dT_a[i] = SC_R(0.0);
+            t->dT_g[i] = SC_R(0.0);
+            t->Tdot_g[i] = SC_R(0.0);
+        }
+        c->temps_missing = 1;
+        c->temps_substituted = 0;
+        return;
+    }
+    for (i = 0; i < 3; i++) {
+        t->dT_a[i] = o.temp_c[i] - c->cfg.t_ref_c;
+        t->dT_g[i] = o.temp_c[3 + i] - c->cfg.t_ref_c;
+        t->Tdot_g[i] = o.rate_c_s[3 + i];
+    }
+    c->temps_missing = 0;
+    c->temps_substituted = o.substituted != 0u;
+}
+
+/* Compensation for the interval starting at t_us (temperatures predicted
+ * to the middle of the interval). */
+static sc_status_t start_interval(sc_calib_t *c, int64_t t_us)
+{
+    sc_status_t st;
+    query_temps(c, t_us + c->cfg.filter_period_us / 2, &c->temps);
+    st = sc_model_comp(c->p, &c->temps, &c->comp);
+    if (st != SC_OK) {
+        c->cnt.numeric_errors++;
+        return st;
+    }
+    sc_model_acc_reset(&c->acc);
+    c->interval_start_us = t_us;
+    return SC_OK;
+}
+
+/* The frame states (attitude, Earth rate) get fresh, uncorrelated a priori
+ * variances; the parameters keep theirs. */
+static sc_status_t reset_frame_states(sc_calib_t *c)
+{
+    sc_real_t var[SC_N_NAV];
+    int i;
+    for (i = 0; i < SC_N_NAV; i++) {
+        var[i] = c->cfg.sigma0[i] * c->cfg.sigma0[i];
+        c->x[i] = SC_R(0.0);
+    }
+    return sc_ud_reset_leading(&c->ud, SC_N_NAV, var);
+}
+
+static sc_status_t do_align(sc_calib_t *c, int64_t t_us)
+{
+    sc_strapdown_config_t sc;
+    sc_real_t w[3], f[3], wc[3], fc[3], q[4], e[3];
+    sc_comp_t comp;
+    sc_model_temps_t t;
+    sc_status_t st;
+    int i;
+    st = sc_align_means(&c->align, w, f);
+    if (st != SC_OK) {
+        return st;
+    }
+    /* compensate the means with the a priori estimates */
+    query_temps(c, t_us, &t);
+    st = sc_model_comp(c->p, &t, &comp);
+    if (st != SC_OK) {
+        return st;
+    }
+    for (i = 0; i < 3; i++) {
+        e[i] = f[i] - comp.ba[i];
+    }
+    sc_mat3_mul_vec(comp.Ma, e, fc);
+    for (i = 0; i < 3; i++) {
+        e[i] = w[i] - comp.bg[i];
+    }
+    sc_mat3_mul_vec(comp.Mg, e, wc);
+    st = sc_align_level(fc, wc, c->cfg.gyrocompass, q);
+    if (st == SC_E_STATE && c->cfg.gyrocompass) {
+        st = sc_align_level(fc, wc, 0, q); /* rate too vertical: any azimuth */
+    }
+    if (st != SC_OK) {
+        return st;
+    }
+    sc.dtheta_lsb_hi = c->cfg.dtheta_lsb;
+    sc.dtheta_lsb_lo = c->cfg.dtheta_lsb_lo;
+    sc.dv_lsb_hi = c->cfg.dv_lsb;
+    sc.dv_lsb_lo = SC_R(0.0);
+    sc.latitude_rad = c->cfg.latitude_rad;
+    st = sc_strapdown_init(&c->sd, &sc, q, t_us);
+    if (st != SC_OK) {
+        return st;
+    }
+    /* Earth rate the integrator applies: vertical known, horizontal from
+     * the gyrocompassed azimuth (nav) or unknown (zero, mems) */
+    c->u_sd[0] = SC_R(0.0);
+    c->u_sd[1] = SC_EARTH_RATE_RAD_S * sc_cos(c->cfg.latitude_rad);
+    c->u_sd[2] = SC_EARTH_RATE_RAD_S * sc_sin(c->cfg.latitude_rad);
+    c->u_hat[0] = SC_R(0.0);
+    c->u_hat[1] = c->cfg.gyrocompass ? c->u_sd[1] : SC_R(0.0);
+    c->u_hat[2] = c->u_sd[2];
+    st = reset_frame_states(c);
+    if (st != SC_OK) {
+        return st;
+    }
+    memset(c->C_prev, 0, sizeof c->C_prev);
+    sc_quat_to_dcm(q, c->C_prev);
+    c->phase = SC_PHASE_RUNNING;
+    c->pending = 0;
+    memset(c->delta_pending, 0, sizeof c->delta_pending);
+    return start_interval(c, t_us);
+}
+
+static void realign(sc_calib_t *c)
+{
+    c->cnt.realignments++;
+    c->phase = SC_PHASE_WAIT_STATIC;
+    sc_align_restart(&c->align);
+    sc_model_acc_reset(&c->acc);
+}
+
+/* Feedback of the filter's mean at an interval boundary (see top). */
+static void apply_feedback(sc_calib_t *c, sc_real_t delta[NS])
+{
+    sc_real_t xr[3];
+    int i;
+    for (i = 0; i < NS; i++) {
+        delta[i] = c->x[i];
+    }
+    for (i = 0; i < 3; i++) {
+        xr[i] = c->x[SC_X_ATT + i] * MRAD;
+    }
+    if (sc_strapdown_correct_attitude(&c->sd, xr) != SC_OK) {
+        c->cnt.numeric_errors++;
+        for (i = 0; i < 3; i++) {
+            delta[i] = SC_R(0.0);
+        }
+    }
+    c->u_hat[0] += c->x[SC_X_EARTH + 0] * DEGH;
+    c->u_hat[1] += c->x[SC_X_EARTH + 1] * DEGH;
+    for (i = SC_N_NAV; i < NS; i++) {
+        c->p[i] += c->x[i];
+    }
+}
+
+/* One sample into the running filter: compensation, strapdown, sums. */
+static sc_status_t integrate(sc_calib_t *c, const int32_t dth[3], const int32_t dv[3],
+                             int32_t dt_us)
+{
+    const sc_real_t dt = (sc_real_t)dt_us * SC_R(1e-6);
+    sc_real_t raw_th[3], raw_v[3], cth[3], cv[3], du[3], v[3], av[3], Cm[9];
+    sc_real_t th_c[3], v_c[3];
+    sc_status_t st;
+    int i;
+    for (i = 0; i < 3; i++) {
+        raw_th[i] = (sc_real_t)dth[i] * c->cfg.dtheta_lsb;
+        raw_v[i] = (sc_real_t)dv[i] * c->cfg.dv_lsb;
+        du[i] = c->u_hat[i] - c->u_sd[i];
+    }
+    sc_model_correction(&c->comp, raw_th, raw_v, dt, cth, cv);
+    /* The integrator removes u_sd; the filter's Earth rate is u_hat: the
+     * difference enters as a body rate -C'^T du, C' predicted to this
+     * sample's middle as C_prev (I + [dtheta x]). */
+    sc_mat3_tmul_vec(c->C_prev, du, v);
+    sc_vec3_cross(raw_th, v, av);
+    for (i = 0; i < 3; i++) {
+        cth[i] -= (v[i] - av[i]) * dt;
+    }
+    st = sc_strapdown_step(&c->sd, dth, cth, dv, cv, dt_us, Cm);
+    if (st != SC_OK) {
+        c->cnt.numeric_errors++;
+        return st;
+    }
+    for (i = 0; i < 9; i++) {
+        c->C_prev[i] = Cm[i];
+    }
+    for (i = 0; i < 3; i++) {
+        th_c[i] = raw_th[i] + cth[i];
+        v_c[i] = raw_v[i] + cv[i];
+    }
+    sc_model_acc_sample(&c->acc, Cm, th_c, v_c, dt);
+    c->duration_s += dt;
+    return SC_OK;
+}
+
+/* Closes the interval if it is long enough and the latch is free. */
+static void maybe_close_interval(sc_calib_t *c, int64_t t_us)
+{
+    sc_strapdown_interval_t iv;
+    if (t_us - c->interval_start_us < (int64_t)c->cfg.filter_period_us) {
+        return;
+    }
+    if (c->pending) {
+        c->cnt.late_cycles++;
+        return; /* the interval grows; nothing is lost */
+    }
+    if (c->acc.n >= SC_STRAPDOWN_MAX_SAMPLES - 1) {
+        /* the caller stopped calling sc_step: drop the interval, keep going */
+        c->cnt.numeric_errors++;
+    }
+    if (sc_strapdown_end_interval(&c->sd, &iv) != SC_OK) {
+        c->cnt.numeric_errors++;
+        realign(c);
+        return;
+    }
+    c->acc_latched = c->acc;
+    c->comp_latched = c->comp;
+    c->temps_latched = c->temps;
+    c->dv_ref_latched[0] = iv.dv_ref[0];
+    c->dv_ref_latched[1] = iv.dv_ref[1];
+    c->dv_ref_latched[2] = iv.dv_ref[2];
+    c->u_hat_latched[0] = c->u_hat[0];
+    c->u_hat_latched[1] = c->u_hat[1];
+    c->u_hat_latched[2] = c->u_hat[2];
+    if (c->temps_missing) {
+        c->cnt.no_temperature++;
+    } else if (c->temps_substituted) {
+        c->cnt.temp_substituted++;
+    }
+    /* apply what the filter knows now; the latched interval remembers it */
+    apply_feedback(c, c->delta_pending);
+    c->pending = 1;
+    (void)start_interval(c, t_us);
+}
+
+/* ---------------------------------------------------------------- intake */
+
+static int absurd(const sc_calib_t *c, const int32_t dth[3], const int32_t dv[3])
+{
+    const sc_real_t dt = SC_R(1.0) / c->cfg.sample_rate_hz;
+    const sc_real_t max_th = c->cfg.max_rate * dt / c->cfg.dtheta_lsb;
+    const sc_real_t max_v = c->cfg.max_accel * dt / c->cfg.dv_lsb;
+    int i;
+    for (i = 0; i < 3; i++) {
+        if (sc_fabs((sc_real_t)dth[i]) > max_th || sc_fabs((sc_real_t)dv[i]) > max_v) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/* Bridges n missing samples with the mean of the neighbours' increments
+ * and inflates the attitude variance by what that may miss. */
+static void bridge(sc_calib_t *c, int32_t n, const int32_t dth[3], const int32_t dv[3])
+{
+    int32_t bth[3], bv[3], k;
+    sc_real_t dmax = SC_R(0.0), q;
+    int i;
+    for (i = 0; i < 3; i++) {
+        bth[i] = (int32_t)(((int64_t)c->last_dth[i] + dth[i]) / 2);
+        bv[i] = (int32_t)(((int64_t)c->last_dv[i] + dv[i]) / 2);
+        q = sc_fabs((sc_real_t)dth[i] - (sc_real_t)c->last_dth[i]) * c->cfg.dtheta_lsb;
+        if (q > dmax) {
+            dmax = q;
+        }
+    }
+    for (k = 0; k < n; k++) {
+        if (c->phase == SC_PHASE_RUNNING) {
+            if (integrate(c, bth, bv, c->nominal_dt_us) != SC_OK) {
+                return;
+            }
+            c->last_utime_us += c->nominal_dt_us;
+            maybe_close_interval(c, c->last_utime_us);
+        } else {
+            int ready;
+            (void)sc_align_push(&c->align, bth, bv, &ready);
+        }
+        c->cnt.bridged++;
+    }
+    if (c->phase == SC_PHASE_RUNNING) {
+        /* a rate change shared over the gap: error up to n * |d dtheta| / 2 */
+        q = ((sc_real_t)n * (dmax + c->cfg.dtheta_lsb)) / MRAD;
+        for (i = 0; i < 3; i++) {
+            if (sc_ud_add_diag(&c->ud, SC_X_ATT + i, q * q) != SC_OK) {
+                c->cnt.numeric_errors++;
+            }
+        }
+    }
+}
+
+sc_status_t sc_push_imu(sc_calib_t *c, int64_t utime_us, int32_t seq,
+                        const int32_t dtheta_counts[3], const int32_t dv_counts[3],
+                        uint32_t status)
+{
+    int32_t dseq = 1, dt_us;
+    int i;
+    if (c == NULL || dtheta_counts == NULL || dv_counts == NULL) {
+        return SC_E_ARG;
+    }
+    c->cnt.samples++;
+    if (c->have_last) {
+        dseq = (int32_t)((uint32_t)seq - (uint32_t)c->last_seq);
+        if (dseq == 0) {
+            c->cnt.rej_duplicate++;
+            return SC_E_REJECTED;
+        }
+        if (dseq < 0 || utime_us <= c->last_utime_us) {
+            c->cnt.rej_order++;
+            return SC_E_REJECTED;
+        }
+    }
+    if ((status & (SC_IMU_GYRO_SAT | SC_IMU_ACC_SAT | SC_IMU_FAULT)) != 0u) {
+        c->cnt.rej_status++;
+        return SC_E_REJECTED; /* counted; the next good sample bridges it */
+    }
+    if (absurd(c, dtheta_counts, dv_counts)) {
+        c->cnt.rej_range++;
+        return SC_E_REJECTED;
+    }
+    if (!c->have_last) {
+        c->have_last = 1;
+        c->last_seq = seq;
+        c->last_utime_us = utime_us;
+        c->t0_us = utime_us;
+        for (i = 0; i < 3; i++) {
+            c->last_dth[i] = dtheta_counts[i];
+            c->last_dv[i] = dv_counts[i];
+        }
+        /* the first sample only starts the clock: its period is unknown */
+        c->cnt.used++;
+        return SC_OK;
+    }
+    /* samples between last_seq and seq never arrived or were rejected */
+    if (dseq > 1) {
+        const int32_t missing = dseq - 1;
+        const int64_t since = utime_us - c->last_utime_us;
+        c->cnt.lost += (uint32_t)missing; /* includes rejected ones, see docs */
+        if (missing <= c->cfg.max_bridge
+            && since <= (int64_t)(dseq + 1) * c->nominal_dt_us) {
+            bridge(c, missing, dtheta_counts, dv_counts);
+        } else if (c->phase == SC_PHASE_RUNNING) {
+            realign(c);
+        } else {
+            sc_align_restart(&c->align);
+        }
+    }
+    /* the period of this sample: its utime step, unless that disagrees
+     * with the nominal rate (stalled or jumping clock) */
+    {
+        const int64_t step = utime_us - c->last_utime_us;
+        const int64_t expect = dseq > 1 && c->phase == SC_PHASE_RUNNING
+                                   ? (int64_t)c->nominal_dt_us
+                                   : (int64_t)c->nominal_dt_us;
+        int64_t d = step;
+        if (dseq > 1) {
+            d = step - (int64_t)(dseq - 1) * c->nominal_dt_us;
+        }
+        if (d < expect / 2 || d > expect + expect / 2) {
+            c->cnt.time_anomalies++;
+            d = expect;
+        }
+        dt_us = (int32_t)d;
+    }
+    c->last_seq = seq;
+    c->last_utime_us = utime_us;
+    for (i = 0; i < 3; i++) {
+        c->last_dth[i] = dtheta_counts[i];
+        c->last_dv[i] = dv_counts[i];
+    }
+    c->cnt.used++;
+    if (c->phase == SC_PHASE_WAIT_STATIC) {
+        int ready = 0;
+        (void)sc_align_push(&c->align, dtheta_counts, dv_counts, &ready);
+        if (ready) {
+            if (do_align(c, utime_us) != SC_OK) {
+                c->cnt.numeric_errors++;
+                sc_align_restart(&c->align);
+            }
+        }
+        return SC_OK;
+    }
+    if (integrate(c, dtheta_counts, dv_counts, dt_us) != SC_OK) {
+        realign(c);
+        return SC_OK;
+    }
+    maybe_close_interval(c, utime_us);
+    return SC_OK;
+}
+
+sc_status_t sc_push_temperature(sc_calib_t *c, int64_t utime_us, const int16_t counts[6],
+                                uint32_t invalid_mask)
+{
+    if (c == NULL || counts == NULL) {
+        return SC_E_ARG;
+    }
+    return sc_thermal_update(&c->thermal, utime_us, counts, invalid_mask);
+}
+
+int sc_pending(const sc_calib_t *c)
+{
+    return c != NULL && c->pending;
+}
+
+/* ----------------------------------------------------------- filter cycle */
+
+sc_status_t sc_step(sc_calib_t *c)
+{
+    sc_model_env_t env;
+    sc_model_rows_t *o;
+    sc_real_t xa[3];
+    sc_status_t st;
+    int i, k;
+    if (c == NULL) {
+        return SC_E_ARG;
+    }
+    if (!c->pending) {
+        return SC_OK;
+    }
+    c->pending = 0;
+    o = &c->rows;
+    env.gravity = c->cfg.gravity;
+    env.u_hat[0] = c->u_hat_latched[0];
+    env.u_hat[1] = c->u_hat_latched[1];
+    env.u_hat[2] = c->u_hat_latched[2];
+    env.gyro_arw = c->cfg.gyro_arw;
+    env.acc_vrw = c->cfg.acc_vrw;
+    env.dv_lsb = c->cfg.dv_lsb;
+    st = sc_model_build(&c->acc_latched, &c->comp_latched, &c->temps_latched, &env,
+                        c->dv_ref_latched, o);
+    if (st != SC_OK) {
+        c->cnt.numeric_errors++;
+        return st;
+    }
+    /* groups held fixed have no columns */
+    for (k = SC_N_NAV; k < NS; k++) {
+        if (!estimated(c, k)) {
+            for (i = 0; i < 3; i++) {
+                o->phi_top[i * NS + k] = SC_R(0.0);
+                o->H[i * NS + k] = SC_R(0.0);
+            }
+        }
+    }
+    /* mean: x_att <- A x_att + B x_rest (relative to the latched estimates) */
+    for (i = 0; i < 3; i++) {
+        sc_real_t s = SC_R(0.0);
+        for (k = 0; k < NS; k++) {
+            s += o->phi_top[i * NS + k] * c->x[k];
+        }
+        xa[i] = s;
+    }
+    for (i = 0; i < 3; i++) {
+        c->x[i] = xa[i];
+    }
+    {
+        const sc_real_t q[3] = {o->q_att_mrad2, o->q_att_mrad2, o->q_att_mrad2};
+        const sc_real_t Ga[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+        st = sc_ud_time_update_structured(&c->ud, 3, o->phi_top, 3, Ga, q, &c->ws);
+        if (st != SC_OK) {
+            c->cnt.numeric_errors++;
+            return st;
+        }
+    }
+    for (i = 0; i < 3; i++) {
+        st = sc_ud_bierman_update(&c->ud, c->x, &o->H[i * NS], o->z[i], o->r_mg2,
+                                  c->cfg.gate_chi2, NULL, NULL);
+        if (st == SC_OK) {
+            c->cnt.meas_used++;
+        } else if (st == SC_E_REJECTED) {
+            c->cnt.meas_rejected++;
+        } else {
+            c->cnt.numeric_errors++;
+        }
+    }
+    /* now relative to what was applied at the latch */
+    for (i = 0; i < NS; i++) {
+        c->x[i] -= c->delta_pending[i];
+        c->delta_pending[i] = SC_R(0.0);
+    }
+    c->cnt.cycles++;
+    return SC_OK;
+}
+
+/* --------------------------------------------------------------- results */
+
+sc_status_t sc_get_result(const sc_calib_t *c, sc_result_t *r)
+{
+    sc_real_t var[NS];
+    sc_status_t st;
+    int i;
+    if (c == NULL || r == NULL) {
+        return SC_E_ARG;
+    }
+    memset(r, 0, sizeof *r);
+    st = sc_ud_variances(&c->ud, var);
+    if (st != SC_OK) {
+        return st;
+    }
+    r->phase = c->phase;
+    r->n = SC_N_PARAMS;
+    for (i = 0; i < SC_N_PARAMS; i++) {
+        const int k = SC_N_NAV + i;
+        const sc_state_info_t *inf = sc_state_info(k);
+        r->value[i] = (c->p[k] + c->x[k]) * inf->si_per_unit;
+        r->sigma[i] = sc_sqrt(var[k]) * inf->si_per_unit;
+        r->sigma0[i] = c->cfg.sigma0[k] * inf->si_per_unit;
+        r->name[i] = inf->name;
+        r->unit[i] = inf->si_unit;
+    }
+    for (i = 0; i < 3; i++) {
+        r->att_sigma_rad[i] = sc_sqrt(var[SC_X_ATT + i]) * MRAD;
+    }
+    for (i = 0; i < 2; i++) {
+        r->earth_h[i] = c->u_hat[i] + c->x[SC_X_EARTH + i] * DEGH;
+        r->earth_sigma[i] = sc_sqrt(var[SC_X_EARTH + i]) * DEGH;
+    }
+    r->t_ref_c = c->cfg.t_ref_c;
+    r->duration_s = c->duration_s;
+    r->counters = c->cnt;
+    return sc_thermal_get_stats(&c->thermal, &r->thermal);
+}
+
+sc_status_t sc_coeffs_from_calib(const sc_calib_t *c, sc_coeffs_t *out)
+{
+    int i;
+    if (c == NULL || out == NULL) {
+        return SC_E_ARG;
+    }
+    for (i = 0; i < NS; i++) {
+        out->p[i] = i < SC_N_NAV ? SC_R(0.0) : c->p[i] + c->x[i];
+    }
+    out->t_ref_c = c->cfg.t_ref_c;
+    return SC_OK;
+}
+
+sc_status_t sc_compensate(const sc_coeffs_t *k, const sc_real_t dtheta_lsb,
+                          const sc_real_t dv_lsb, const int32_t dtheta_counts[3],
+                          const int32_t dv_counts[3], sc_real_t dt_s,
+                          const sc_real_t temp_c[6], const sc_real_t temp_rate_c_s[6],
+                          sc_real_t dtheta_out[3], sc_real_t dv_out[3])
+{
+    sc_model_temps_t t;
+    sc_comp_t comp;
+    sc_real_t rth[3], rv[3], cth[3], cv[3];
+    sc_status_t st;
+    int i;
+    if (k == NULL || dtheta_counts == NULL || dv_counts == NULL || temp_c == NULL
+        || temp_rate_c_s == NULL || dtheta_out == NULL || dv_out == NULL) {
+        return SC_E_ARG;
+    }
+    if (!(dt_s > SC_R(0.0)) || !sc_isfinite(dt_s)) {
+        return SC_E_ARG;
+    }
+    for (i = 0; i < 3; i++) {
+        t.dT_a[i] = temp_c[i] - k->t_ref_c;
+        t.dT_g[i] = temp_c[3 + i] - k->t_ref_c;
+        t.Tdot_g[i] = temp_rate_c_s[3 + i];
+        rth[i] = (sc_real_t)dtheta_counts[i] * dtheta_lsb;
+        rv[i] = (sc_real_t)dv_counts[i] * dv_lsb;
+    }
+    st = sc_model_comp(k->p, &t, &comp);
+    if (st != SC_OK) {
+        return st;
+    }
+    sc_model_correction(&comp, rth, rv, dt_s, cth, cv);
+    for (i = 0; i < 3; i++) {
+        dtheta_out[i] = rth[i] + cth[i];
+        dv_out[i] = rv[i] + cv[i];
+    }
+    return SC_OK;
+}
+
+/* ------------------------------------------------------------ checkpoint */
+
+typedef struct {
+    uint32_t magic, version, size, build, crc;
+} ck_header_t;
+
+#define CK_BUILD ((uint32_t)(SC_REAL_DOUBLE) | ((uint32_t)SC_N_STATES << 8))
+
+static uint32_t crc32_update(uint32_t crc, const uint8_t *p, size_t n)
+{
+    size_t i;
+    int b;
+    for (i = 0; i < n; i++) {
+        crc ^= p[i];
+        for (b = 0; b < 8; b++) {
+            crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
+        }
+    }
+    return crc;
+}
+
+size_t sc_checkpoint_size(void)
+{
+    return sizeof(ck_header_t) + sizeof(sc_calib_t);
+}
+
+sc_status_t sc_checkpoint_save(const sc_calib_t *c, uint8_t *buf, size_t cap, size_t *len)
+{
+    ck_header_t h;
+    if (c == NULL || buf == NULL || cap < sc_checkpoint_size()) {
+        return SC_E_ARG;
+    }
+    h.magic = SC_CHECKPOINT_MAGIC;
+    h.version = SC_CHECKPOINT_VERSION;
+    h.size = (uint32_t)sizeof(sc_calib_t);
+    h.build = CK_BUILD;
+    h.crc = 0u;
+    h.crc = ~crc32_update(crc32_update(0xFFFFFFFFu, (const uint8_t *)&h, sizeof h),
+                          (const uint8_t *)c, sizeof *c);
+    memcpy(buf, &h, sizeof h);
+    memcpy(buf + sizeof h, c, sizeof *c);
+    if (len != NULL) {
+        *len = sc_checkpoint_size();
+    }
+    return SC_OK;
+}
+
+sc_status_t sc_checkpoint_load(sc_calib_t *c, const uint8_t *buf, size_t len)
+{
+    ck_header_t h;
+    uint32_t crc, want;
+    if (c == NULL || buf == NULL) {
+        return SC_E_ARG;
+    }
+    if (len != sc_checkpoint_size()) {
+        return SC_E_FORMAT;
+    }
+    memcpy(&h, buf, sizeof h);
+    if (h.magic != SC_CHECKPOINT_MAGIC || h.version != SC_CHECKPOINT_VERSION
+        || h.size != (uint32_t)sizeof(sc_calib_t) || h.build != CK_BUILD) {
+        return SC_E_FORMAT;
+    }
+    want = h.crc;
+    h.crc = 0u;
+    crc = ~crc32_update(crc32_update(0xFFFFFFFFu, (const uint8_t *)&h, sizeof h),
+                        buf + sizeof h, sizeof(sc_calib_t));
+    if (crc != want) {
+        return SC_E_CRC;
+    }
+    memcpy(c, buf + sizeof h, sizeof *c);
+    return SC_OK;
+}
