@@ -56,7 +56,7 @@ TEST_BIN := $(patsubst tests/%.c,$(BUILD)/tests/%,$(TEST_SRC))
 BENCH_SRC := $(wildcard bench/bench_*.c)
 BENCH_BIN := $(patsubst bench/%.c,$(BUILD)/bench/%,$(BENCH_SRC))
 
-.PHONY: all lib tests test bench size demo target target-test install clean help prereqs
+.PHONY: all lib tests test bench size demo target target-test install clean help prereqs report
 
 all: lib tests
 
@@ -100,6 +100,17 @@ bench: prereqs
 	@$(MAKE) --no-print-directory SC_REAL=$(SC_REAL) $(BENCH_BIN)
 	@bash scripts/bench.sh $(BUILD)
 
+# Accuracy table of one simulated experiment: make report GRADE=nav|mems MODE=noisy|ideal SEED=1
+GRADE ?= nav
+MODE ?= noisy
+SEED ?= 1
+report: $(BUILD)/bench/report_accuracy
+	@$(BUILD)/bench/report_accuracy $(GRADE) $(MODE) $(SEED)
+
+$(BUILD)/bench/report_accuracy: bench/report_accuracy.c $(TEST_SUPPORT_OBJ) $(LIB_A) | $(BUILD)/bench
+	$(CC) $(CPPFLAGS_LIB) -Itests/support -Itools/sim $(RELAXED) $(CFLAGS_COMMON) $< $(TEST_SUPPORT_OBJ) $(LIB_A) \
+	    $(LDFLAGS_COMMON) -lm -o $@
+
 size: lib
 	@size $(LIB_A) | awk 'NR==1 || /TOTALS/ {print} NR>1 && !/TOTALS/ {t+=$$1; d+=$$2; b+=$$3} END {printf "library total: text %d data %d bss %d bytes\n", t, d, b}' || true
 
@@ -128,6 +139,7 @@ help:
 	@echo "  make demo         generator -> LCM -> host_sim -> report and plot"
 	@echo "  make bench        instruction counts (callgrind) side by side, with ratios"
 	@echo "  make size         text/data/bss of libselfcal.a"
+	@echo "  make report       accuracy table of one simulated run (GRADE= MODE= SEED=)"
 	@echo "  make target       Cortex-M4F build (CROSS_COMPILE=arm-none-eabi-)"
 	@echo "  make target-test  target tests under qemu-system-arm"
 	@echo "  make install      headers, libselfcal.a and selfcal.pc under PREFIX=$(PREFIX)"

@@ -89,13 +89,14 @@ void sc_model_acc_reset(sc_model_acc_t *a);
 void sc_model_acc_sample(sc_model_acc_t *a, const sc_real_t C[9],
                          const sc_real_t dtheta[3], const sc_real_t dv[3], sc_real_t dt_s);
 
-/* The rows of one filter cycle. B is row-major 3 x (n - 3): the attitude
- * rows of F for the states 3..n-1 over the interval (mrad per internal
- * unit); A = I - [u^ x] T; H is row-major 3 x n (mg per internal unit);
- * z in mg; r_mg2 the measurement variance per component (mg^2). */
+/* The rows of one filter cycle. phi_top is row-major 3 x n: the attitude
+ * rows of the transition matrix over the interval, [A | B] with
+ * A = I - [u^ x] T (columns 0..2) and B the parameters' and Earth-rate
+ * states' effect (mrad per internal unit); the other rows of Phi are the
+ * identity. H is row-major 3 x n (mg per internal unit); z in mg; r_mg2
+ * the measurement variance per component (mg^2). */
 typedef struct {
-    sc_real_t A[9];
-    sc_real_t B[3 * (SC_N_STATES - 3)];
+    sc_real_t phi_top[3 * SC_N_STATES];
     sc_real_t H[3 * SC_N_STATES];
     sc_real_t z[3];
     sc_real_t r_mg2;

@@ -609,8 +609,8 @@ sc_status_t sc_step(sc_calib_t *c)
         }
     }
     for (i = 0; i < 3; i++) {
-        st = sc_ud_bierman_update(&c->ud, c->x, &o->H[i * NS], o->z[i], o->r_mg2,
-                                  c->cfg.gate_chi2, NULL, NULL);
+        st = sc_ud_bierman_update(&c->ud, c->x, &o->H[i * NS], o->z[i],
+                                  o->r_mg2, c->cfg.gate_chi2, NULL, NULL);
         if (st == SC_OK) {
             c->cnt.meas_used++;
         } else if (st == SC_E_REJECTED) {

@@ -12,7 +12,6 @@
 #endif
 
 #define NS SC_N_STATES
-#define NB (SC_N_STATES - 3)
 
 static sc_real_t si(int state)
 {
@@ -218,7 +217,7 @@ static void put_gyro(sc_model_rows_t *o, int k, const sc_real_t b[3], const sc_r
     sc_real_t bh[3];
     int r;
     for (r = 0; r < 3; r++) {
-        o->B[r * NB + (k - 3)] = b[r] * to_mrad;
+        o->phi_top[r * NS + k] = b[r] * to_mrad;
         bh[r] = (b[r] - bt[r] / T) * s; /* rad per internal unit */
     }
     /* z += -(Bh dp) x f_ref: E row gets -g bh_N, N row gets +g bh_E */
@@ -246,13 +245,15 @@ sc_status_t sc_model_build(const sc_model_acc_t *a, const sc_comp_t *c,
     memset(o, 0, sizeof *o);
 
     /* A = I - [u^ x] T */
-    sc_mat3_skew(env->u_hat, o->A);
-    for (i = 0; i < 9; i++) {
-        o->A[i] = -o->A[i] * T;
+    {
+        sc_real_t S[9];
+        sc_mat3_skew(env->u_hat, S);
+        for (r = 0; r < 3; r++) {
+            for (j = 0; j < 3; j++) {
+                o->phi_top[r * NS + j] = (r == j ? SC_R(1.0) : SC_R(0.0)) - S[3 * r + j] * T;
+            }
+        }
     }
-    o->A[0] += SC_R(1.0);
-    o->A[4] += SC_R(1.0);
-    o->A[8] += SC_R(1.0);
 
     /* Attitude columns of H: z = x x f_ref -> E: +g x_N, N: -g x_E */
     o->H[0 * NS + SC_X_ATT + 1] = g_mg_per_rad * si(SC_X_ATT + 1);
@@ -334,8 +335,8 @@ sc_status_t sc_model_build(const sc_model_acc_t *a, const sc_comp_t *c,
             return SC_E_NAN;
         }
     }
-    for (i = 0; i < 3 * NB; i++) {
-        if (!sc_isfinite(o->B[i])) {
+    for (i = 0; i < 3 * NS; i++) {
+        if (!sc_isfinite(o->phi_top[i])) {
             return SC_E_NAN;
         }
     }

@@ -1,0 +1,779 @@
+/*
+ * sc_ud.c - U-D factor operations (P = U D U^T). The only code that reads or
+ * writes U and D. See sc_ud.h for the storage layout and the contracts.
+ *
+ * References: G. J. Bierman, "Factorization Methods for Discrete Sequential
+ * Estimation", 1977 (scalar update, Agee-Turner); C. L. Thornton and
+ * G. J. Bierman, "Gram-Schmidt algorithms for covariance propagation", 1975
+ * (MWGS time update); Grewal & Andrews, "Kalman Filtering", ch. 6.
+ *
+ * Error policy: validate first, then compute. The measurement update and the
+ * rank-one updates work in place (the point of the U-D form is O(n^2) work
+ * without an n^2 copy), so everything they can fail on is checked before
+ * the first store: inputs, the existing D, every new D element and the
+ * innovation. What can still fail afterwards is overflow of a U element or
+ * of x, which with finite factors needs P entries near the real type's
+ * range; that is detected (a running sum per column) and the factor is
+ * marked invalid (n = 0). The time updates compute into the workspace and
+ * commit at the end.
+ */
+#include "sc_ud.h"
+#include "sc_math.h"
+
+#define COL(u, j) ((u) + SC_UD_IDX(0, (j)))
+
+static int n_ok(int n)
+{
+    return n >= 1 && n <= SC_UD_NMAX;
+}
+
+static sc_status_t check_factor(const sc_ud_t *ud)
+{
+    if (ud == NULL) {
+        return SC_E_ARG;
+    }
+    return n_ok(ud->n) ? SC_OK : SC_E_DIM;
+}
+
+/* SC_OK if every D element is finite and > 0. */
+static sc_status_t check_d(const sc_ud_t *ud)
+{
+    int j;
+    for (j = 0; j < ud->n; j++) {
+        if (!sc_isfinite(ud->d[j])) {
+            return SC_E_NAN;
+        }
+        if (!(ud->d[j] > SC_R(0.0))) {
+            return SC_E_NOT_POSDEF;
+        }
+    }
+    return SC_OK;
+}
+
+/* SC_OK if the r noise variances are finite and >= 0 (r == 0: q unused). */
+static sc_status_t check_q(int r, const sc_real_t *q)
+{
+    int k;
+    for (k = 0; k < r; k++) {
+        if (!sc_isfinite(q[k])) {
+            return SC_E_NAN;
+        }
+        if (q[k] < SC_R(0.0)) {
+            return SC_E_ARG;
+        }
+    }
+    return SC_OK;
+}
+
+static sc_real_t dot(const sc_real_t *a, const sc_real_t *b, int len)
+{
+    sc_real_t s = SC_R(0.0);
+    int k;
+    for (k = 0; k < len; k++) {
+        s += a[k] * b[k];
+    }
+    return s;
+}
+
+/* ---- initialisation, factorisation, reconstruction ---------------------- */
+
+sc_status_t sc_ud_init_diag(sc_ud_t *ud, int n, const sc_real_t *var)
+{
+    int j;
+    if (ud == NULL || var == NULL) {
+        return SC_E_ARG;
+    }
+    if (!n_ok(n)) {
+        return SC_E_DIM;
+    }
+    for (j = 0; j < n; j++) {
+        if (!sc_isfinite(var[j])) {
+            return SC_E_NAN;
+        }
+        if (!(var[j] > SC_R(0.0))) {
+            return SC_E_NOT_POSDEF;
+        }
+    }
+    for (j = 0; j < SC_UD_ULEN(n); j++) {
+        ud->u[j] = SC_R(0.0);
+    }
+    for (j = 0; j < n; j++) {
+        ud->d[j] = var[j];
+    }
+    ud->n = n;
+    return SC_OK;
+}
+
+/*
+ * Outer-product (right-looking) factorisation from the last column: with
+ * the upper triangle of P copied into (u, d), for j = n-1 down to 1:
+ * d_j = P_jj, U_kj = P_kj / d_j, and P := P - d_j u_j u_j^T on the leading
+ * j x j block, where u_j is column j of U. Backward stable like Cholesky:
+ * U D U^T equals P to about n eps |P| whatever the condition number, as long
+ * as no pivot goes <= 0.
+ */
+sc_status_t sc_ud_factor(sc_ud_t *ud, int n, const sc_real_t *P)
+{
+    int i, j, k;
+    if (ud == NULL || P == NULL) {
+        return SC_E_ARG;
+    }
+    if (!n_ok(n)) {
+        return SC_E_DIM;
+    }
+    for (i = 0; i < n; i++) {
+        for (j = i; j < n; j++) {
+            if (!sc_isfinite(P[i * n + j])) {
+                return SC_E_NAN;
+            }
+        }
+    }
+    for (j = 0; j < n; j++) {
+        sc_real_t *colj = COL(ud->u, j);
+        for (i = 0; i < j; i++) {
+            colj[i] = P[i * n + j];
+        }
+        ud->d[j] = P[j * n + j];
+    }
+    ud->n = n;
+    for (j = n - 1; j >= 0; j--) {
+        sc_real_t *colj = COL(ud->u, j);
+        sc_real_t dj = ud->d[j], inv;
+        if (!sc_isfinite(dj)) {
+            ud->n = 0;
+            return SC_E_NAN;
+        }
+        if (!(dj > SC_R(0.0))) {
+            ud->n = 0;
+            return SC_E_NOT_POSDEF;
+        }
+        inv = SC_R(1.0) / dj;
+        for (k = 0; k < j; k++) {
+            sc_real_t *colk = COL(ud->u, k);
+            sc_real_t beta = colj[k]; /* the reduced P_kj */
+            sc_real_t ukj = beta * inv;
+            colj[k] = ukj;
+            for (i = 0; i < k; i++) {
+                colk[i] -= beta * colj[i]; /* colj[i], i < k, is already U_ij */
+            }
+            ud->d[k] -= beta * ukj;
+        }
+    }
+    for (j = 0; j < SC_UD_ULEN(n); j++) {
+        if (!sc_isfinite(ud->u[j])) {
+            ud->n = 0;
+            return SC_E_NAN;
+        }
+    }
+    return SC_OK;
+}
+
+sc_status_t sc_ud_to_cov(const sc_ud_t *ud, sc_real_t *P)
+{
+    sc_status_t st = check_factor(ud);
+    int n, i, j, k;
+    if (st != SC_OK) {
+        return st;
+    }
+    if (P == NULL) {
+        return SC_E_ARG;
+    }
+    n = ud->n;
+    for (i = 0; i < n * n; i++) {
+        P[i] = SC_R(0.0);
+    }
+    /* P = sum_j d_j u_j u_j^T, u_j = column j of U (u_jj = 1): upper part. */
+    for (j = 0; j < n; j++) {
+        const sc_real_t *col = COL(ud->u, j);
+        sc_real_t dj = ud->d[j];
+        for (i = 0; i < j; i++) {
+            sc_real_t a = dj * col[i];
+            for (k = i; k < j; k++) {
+                P[i * n + k] += a * col[k];
+            }
+            P[i * n + j] += a;
+        }
+        P[j * n + j] += dj;
+    }
+    for (i = 0; i < n; i++) {
+        for (k = i; k < n; k++) {
+            if (!sc_isfinite(P[i * n + k])) {
+                return SC_E_NAN;
+            }
+            P[k * n + i] = P[i * n + k];
+        }
+    }
+    return SC_OK;
+}
+
+sc_status_t sc_ud_variances(const sc_ud_t *ud, sc_real_t *var)
+{
+    sc_status_t st = check_factor(ud);
+    int i, j;
+    if (st != SC_OK) {
+        return st;
+    }
+    if (var == NULL) {
+        return SC_E_ARG;
+    }
+    for (i = 0; i < ud->n; i++) {
+        var[i] = ud->d[i];
+    }
+    for (j = 1; j < ud->n; j++) {
+        const sc_real_t *col = COL(ud->u, j);
+        sc_real_t dj = ud->d[j];
+        for (i = 0; i < j; i++) {
+            var[i] += dj * col[i] * col[i];
+        }
+    }
+    for (i = 0; i < ud->n; i++) {
+        if (!sc_isfinite(var[i])) {
+            return SC_E_NAN;
+        }
+    }
+    return SC_OK;
+}
+
+/* ---- Bierman scalar measurement update ---------------------------------- */
+
+/*
+ * Bierman's update in its normalised-gain form. With f = U^T h,
+ * g_j = d_j f_j, alpha_{-1} = r, alpha_j = alpha_{j-1} + g_j f_j (so
+ * alpha_{n-1} = h P h^T + r = s) and k_j = g_j / alpha_j:
+ *   d_j'  = d_j alpha_{j-1} / alpha_j
+ *   U_ij' = U_ij - f_j c_i,     c_i += k_j U_ij',    i < j,   then c_j = k_j,
+ * and at the end c = P h^T / s = K. (This is Bierman's b-vector form with
+ * c = b / alpha_{j-1}: U_ij' = U_ij + b_i p_j with p_j = -f_j / alpha_{j-1},
+ * and b_i + U_ij g_j = alpha_j c_i + g_j U_ij' gives the c recursion.)
+ *
+ * Pass 1 computes f, k, D', s and h x -- everything the gate and the error
+ * checks need -- without storing into the factor or x. Pass 2 updates U in
+ * place. Because c accumulates the NEW U elements, a U_ij' that overflowed
+ * leaves c_i non-finite for good (inf and NaN absorb every later addition),
+ * so checking K = c once at the end detects it without a test in the inner
+ * loop. c and k share one array: c_j takes the value k_j exactly when
+ * column j has been used.
+ */
+sc_status_t sc_ud_bierman_update(sc_ud_t *ud, sc_real_t *x, const sc_real_t *h,
+                                 sc_real_t z, sc_real_t r, sc_real_t gate,
+                                 sc_real_t *nu, sc_real_t *s)
+{
+    sc_real_t f[SC_UD_NMAX];   /* U^T h */
+    sc_real_t kc[SC_UD_NMAX];  /* k, then c (the gain) */
+    sc_real_t dn[SC_UD_NMAX];  /* new D */
+    sc_real_t alpha, hx = SC_R(0.0), innov, check = SC_R(0.0);
+    sc_status_t st = check_factor(ud);
+    sc_real_t *col;
+    int n, i, j, bad = 0;
+
+    if (st != SC_OK) {
+        return st;
+    }
+    if (h == NULL) {
+        return SC_E_ARG;
+    }
+    if (!sc_isfinite(z) || !sc_isfinite(r) || !sc_isfinite(gate)) {
+        return SC_E_NAN;
+    }
+    if (!(r > SC_R(0.0)) || gate < SC_R(0.0)) {
+        return SC_E_ARG;
+    }
+    n = ud->n;
+    st = check_d(ud);
+    if (st != SC_OK) {
+        return st;
+    }
+
+    /* Pass 1: no store into *ud or x. Column j starts j(j-1)/2 into u.
+     * f is computed two columns at a time (one load of h_i serves both). */
+    for (j = 0, col = ud->u; j + 1 < n; col += 2 * j + 1, j += 2) {
+        const sc_real_t *c1 = col + j; /* column j + 1 */
+        const sc_real_t hj = h[j];
+        sc_real_t s0 = hj, s1 = h[j + 1] + c1[j] * hj;
+        for (i = 0; i < j; i++) {
+            const sc_real_t hi = h[i];
+            s0 += col[i] * hi;
+            s1 += c1[i] * hi;
+        }
+        f[j] = s0;
+        f[j + 1] = s1;
+    }
+    if (j < n) {
+        f[j] = h[j] + dot(col, h, j);
+    }
+    alpha = r;
+    for (j = 0; j < n; j++) {
+        const sc_real_t fj = f[j];
+        if (x != NULL) {
+            hx += h[j] * x[j];
+        }
+        const sc_real_t gj = ud->d[j] * fj;
+        const sc_real_t an = alpha + gj * fj;
+        const sc_real_t inv = SC_R(1.0) / an;
+        kc[j] = gj * inv;
+        dn[j] = ud->d[j] * (alpha * inv);
+        if (!(dn[j] > SC_R(0.0))) {
+            bad = 1; /* underflow: d_j alpha_{j-1} / alpha_j == 0 */
+        }
+        alpha = an;
+    }
+    innov = z - hx;
+    /* alpha is r > 0 plus the terms d_j f_j^2 >= 0: finite iff every f_j
+     * (hence every U element met and every h_j) was finite. Then every k_j
+     * is finite too (|k_j| <= 1 / |f_j| and <= d_j |f_j| / r). */
+    if (!sc_isfinite(alpha) || !sc_isfinite(innov)) {
+        return SC_E_NAN;
+    }
+    if (bad) {
+        return SC_E_NOT_POSDEF;
+    }
+    if (nu != NULL) {
+        *nu = innov;
+    }
+    if (s != NULL) {
+        *s = alpha;
+    }
+    if (gate > SC_R(0.0) && innov * innov > gate * alpha) {
+        return SC_E_REJECTED;
+    }
+
+    /* Pass 2: in place, columns (j, j+1) in one sweep so that c_i is loaded
+     * and stored once per pair. c_0 = k_0 already. */
+    for (j = 1, col = ud->u; j + 1 < n; col += 2 * j + 1, j += 2) {
+        sc_real_t *c1 = col + j; /* column j + 1 */
+        const sc_real_t f0 = f[j], k0 = kc[j], f1 = f[j + 1], k1 = kc[j + 1];
+        sc_real_t u1;
+        for (i = 0; i < j; i++) {
+            const sc_real_t u0 = col[i] - f0 * kc[i];
+            const sc_real_t ci = kc[i] + k0 * u0;
+            const sc_real_t v1 = c1[i] - f1 * ci;
+            col[i] = u0;
+            c1[i] = v1;
+            kc[i] = ci + k1 * v1;
+        }
+        u1 = c1[j] - f1 * kc[j]; /* row j of column j+1: c_j is k_j here */
+        c1[j] = u1;
+        kc[j] += k1 * u1;
+    }
+    if (j < n) {
+        const sc_real_t fj = f[j], kj = kc[j];
+        for (i = 0; i < j; i++) {
+            const sc_real_t unew = col[i] - fj * kc[i];
+            col[i] = unew;
+            kc[i] += kj * unew;
+        }
+    }
+    /* K = c; a non-finite K_j means an overflow somewhere in U (see above),
+     * and K_j * innov (or x_j + it) may overflow too: one sum checks both. */
+    for (j = 0; j < n; j++) {
+        const sc_real_t dxj = kc[j] * innov;
+        ud->d[j] = dn[j];
+        if (x != NULL) {
+            x[j] += dxj;
+            check += x[j];
+        }
+        check += kc[j] - kc[j]; /* NaN unless K_j is finite */
+    }
+    if (!sc_isfinite(check)) {
+        bad = 1;
+    }
+    if (bad) {
+        ud->n = 0;
+        return SC_E_NAN;
+    }
+    return SC_OK;
+}
+
+/* ---- MWGS, shared by both time updates ---------------------------------- */
+
+/*
+ * Modified weighted Gram-Schmidt (Thornton): the rows w_0..w_{rows-1} (each
+ * of length cols, stride cols) with weights dw give P = W diag(dw) W^T =
+ * U D U^T. For j = rows-1 down to 0: d_j = |w_j|^2_dw, and every earlier row
+ * is projected off w_j immediately (the "modified" order, which is what
+ * keeps the computed U, D accurate when rows are nearly dependent):
+ * U_ij = <w_i, w_j>_dw / d_j, w_i -= U_ij w_j. u (packed) and d are outputs;
+ * v is scratch of length cols. W is destroyed.
+ */
+static sc_status_t mwgs(sc_real_t *w, int rows, int cols, const sc_real_t *dw,
+                        sc_real_t *v, sc_real_t *u, sc_real_t *d)
+{
+    int i, j, k;
+    for (j = rows - 1; j >= 0; j--) {
+        sc_real_t *wj = w + j * cols;
+        sc_real_t *ucol = COL(u, j);
+        sc_real_t dj = SC_R(0.0), inv;
+        for (k = 0; k < cols; k++) {
+            v[k] = dw[k] * wj[k];
+            dj += v[k] * wj[k];
+        }
+        if (!sc_isfinite(dj)) {
+            return SC_E_NAN;
+        }
+        if (!(dj > SC_R(0.0))) {
+            return SC_E_NOT_POSDEF;
+        }
+        d[j] = dj;
+        inv = SC_R(1.0) / dj;
+        for (i = 0; i < j; i++) {
+            sc_real_t *wi = w + i * cols;
+            const sc_real_t uij = dot(wi, v, cols) * inv;
+            ucol[i] = uij;
+            for (k = 0; k < cols; k++) {
+                wi[k] -= uij * wj[k];
+            }
+        }
+    }
+    for (k = 0; k < SC_UD_ULEN(rows); k++) {
+        if (!sc_isfinite(u[k])) {
+            return SC_E_NAN;
+        }
+    }
+    return SC_OK;
+}
+
+/* ---- dense Thornton time update ----------------------------------------- */
+
+sc_status_t sc_ud_thornton(sc_ud_t *ud, const sc_real_t *phi, int r,
+                           const sc_real_t *G, const sc_real_t *q,
+                           sc_ud_dense_ws_t *ws)
+{
+    sc_status_t st = check_factor(ud);
+    int n, nc, i, j, k;
+    if (st != SC_OK) {
+        return st;
+    }
+    if (phi == NULL || ws == NULL) {
+        return SC_E_ARG;
+    }
+    if (r < 0 || r > SC_UD_RMAX) {
+        return SC_E_DIM;
+    }
+    if (r > 0 && (G == NULL || q == NULL)) {
+        return SC_E_ARG;
+    }
+    st = check_q(r, q);
+    if (st != SC_OK) {
+        return st;
+    }
+    n = ud->n;
+    nc = n + r;
+    /* W = [Phi U | G]: (Phi U)(i, j) = Phi(i, j) + sum_{k<j} Phi(i, k) U(k, j). */
+    for (i = 0; i < n; i++) {
+        const sc_real_t *prow = phi + i * n;
+        sc_real_t *wi = ws->w + i * nc;
+        for (j = 0; j < n; j++) {
+            wi[j] = prow[j] + dot(prow, COL(ud->u, j), j);
+        }
+        for (k = 0; k < r; k++) {
+            wi[n + k] = G[i * r + k];
+        }
+    }
+    for (j = 0; j < n; j++) {
+        ws->dw[j] = ud->d[j];
+    }
+    for (k = 0; k < r; k++) {
+        ws->dw[n + k] = q[k];
+    }
+    /* Non-finite phi, G or U reach some row of W, and every row is a pivot
+     * of the MWGS, whose d_j check catches them. */
+    st = mwgs(ws->w, n, nc, ws->dw, ws->v, ws->u, ws->d);
+    if (st != SC_OK) {
+        return st;
+    }
+    for (k = 0; k < SC_UD_ULEN(n); k++) {
+        ud->u[k] = ws->u[k];
+    }
+    for (j = 0; j < n; j++) {
+        ud->d[j] = ws->d[j];
+    }
+    return SC_OK;
+}
+
+/* ---- structured time update ---------------------------------------------- */
+
+/*
+ * Derivation. Partition the states into the first m ("a", the attitude
+ * error) and the remaining n - m ("b", the parameters):
+ *
+ *   U = [ Ua  Uab ]   D = diag(Da, Db),   Phi = [ A  B ],   G = [ Ga ]
+ *       [ 0   Ub  ]                             [ 0  I ]        [ 0  ]
+ *
+ *   Phi U = [ A Ua   C  ]   with  C = A Uab + B Ub,
+ *           [ 0      Ub ]
+ *
+ *   P' = Phi U D U^T Phi^T + G Q G^T = W diag(Da, Db, q) W^T,
+ *   W  = [ A Ua  C   Ga ]
+ *        [ 0     Ub  0  ].
+ *
+ * Take the candidate U' = [[Ua', C], [0, Ub]], D' = diag(Da', Db). Then
+ *   U' D' U'^T = [ Ua' Da' Ua'^T + C Db C^T    C Db Ub^T  ]
+ *                [ Ub Db C^T                   Ub Db Ub^T ]
+ * which equals P' block by block iff
+ *   Ua' Da' Ua'^T = (A Ua) Da (A Ua)^T + Ga Q Ga^T,
+ * the U-D factors of an m x (m + r) weighted matrix [A Ua | Ga], diag(Da, q):
+ * a small MWGS. U' is unit upper triangular and D' > 0, so by uniqueness of
+ * the U-D factorisation this is the factor of P', exactly, not an
+ * approximation. Ub and Db never change.
+ *
+ * Computation: the first m rows of Phi U are, for every column J,
+ *   (Phi U)(i, J) = Phi(i, J) + sum_{k<J} Phi(i, k) U(k, J),
+ * a dot product of row i of phi_top = [A B] with the contiguous packed
+ * column J of U. For J < m that is A Ua, for J >= m it is C (the unit
+ * diagonal of Ub supplies the B(i, J - m) term). Cost m n (n - 1) / 2
+ * multiply-adds. The m rows are done three at a time so that each U element
+ * is loaded once for three multiply-adds (m = 3 here).
+ */
+static void top_rows_of_phi_u(const sc_real_t *phi_top, int m, int n,
+                              const sc_real_t *u, sc_real_t *top)
+{
+    int i = 0, J, k;
+    for (; i + 3 <= m; i += 3) {
+        const sc_real_t *a0 = phi_top + i * n, *a1 = a0 + n, *a2 = a1 + n;
+        sc_real_t *t0 = top + i * n, *t1 = t0 + n, *t2 = t1 + n;
+        for (J = 0; J < n; J++) {
+            const sc_real_t *col = COL(u, J);
+            sc_real_t s0 = a0[J], s1 = a1[J], s2 = a2[J];
+            for (k = 0; k < J; k++) {
+                const sc_real_t c = col[k];
+                s0 += a0[k] * c;
+                s1 += a1[k] * c;
+                s2 += a2[k] * c;
+            }
+            t0[J] = s0;
+            t1[J] = s1;
+            t2[J] = s2;
+        }
+    }
+    for (; i < m; i++) {
+        const sc_real_t *a0 = phi_top + i * n;
+        sc_real_t *t0 = top + i * n;
+        for (J = 0; J < n; J++) {
+            t0[J] = a0[J] + dot(a0, COL(u, J), J);
+        }
+    }
+}
+
+sc_status_t sc_ud_time_update_structured(sc_ud_t *ud, int m, const sc_real_t *phi_top,
+                                         int r, const sc_real_t *Ga, const sc_real_t *q,
+                                         sc_ud_struct_ws_t *ws)
+{
+    sc_status_t st = check_factor(ud);
+    int n, nc, i, j, k;
+    if (st != SC_OK) {
+        return st;
+    }
+    if (phi_top == NULL || ws == NULL) {
+        return SC_E_ARG;
+    }
+    n = ud->n;
+    if (m < 1 || m > SC_UD_MMAX || m > n || r < 0 || r > SC_UD_RMAX) {
+        return SC_E_DIM;
+    }
+    if (r > 0 && (Ga == NULL || q == NULL)) {
+        return SC_E_ARG;
+    }
+    st = check_q(r, q);
+    if (st != SC_OK) {
+        return st;
+    }
+    nc = m + r;
+
+    top_rows_of_phi_u(phi_top, m, n, ud->u, ws->top);
+    /* C = columns m..n-1 of top must be finite (a non-finite phi_top or U
+     * element shows up in it or in A Ua, which the MWGS checks). */
+    for (i = 0; i < m; i++) {
+        for (j = m; j < n; j++) {
+            if (!sc_isfinite(ws->top[i * n + j])) {
+                return SC_E_NAN;
+            }
+        }
+    }
+    /* W_a = [A Ua | Ga] with weights [Da | q]. */
+    for (i = 0; i < m; i++) {
+        for (j = 0; j < m; j++) {
+            ws->w[i * nc + j] = ws->top[i * n + j];
+        }
+        for (k = 0; k < r; k++) {
+            ws->w[i * nc + m + k] = Ga[i * r + k];
+        }
+    }
+    for (j = 0; j < m; j++) {
+        ws->dw[j] = ud->d[j];
+    }
+    for (k = 0; k < r; k++) {
+        ws->dw[m + k] = q[k];
+    }
+    st = mwgs(ws->w, m, nc, ws->dw, ws->v, ws->ua, ws->da);
+    if (st != SC_OK) {
+        return st;
+    }
+    /* Commit: Ua', Da', Uab' = C. */
+    for (j = 1; j < m; j++) {
+        sc_real_t *col = COL(ud->u, j);
+        for (i = 0; i < j; i++) {
+            col[i] = ws->ua[SC_UD_IDX(i, j)];
+        }
+    }
+    for (j = m; j < n; j++) {
+        sc_real_t *col = COL(ud->u, j);
+        for (i = 0; i < m; i++) {
+            col[i] = ws->top[i * n + j];
+        }
+    }
+    for (j = 0; j < m; j++) {
+        ud->d[j] = ws->da[j];
+    }
+    return SC_OK;
+}
+
+/* ---- Agee-Turner rank-one update ----------------------------------------- */
+
+/*
+ * P + c v v^T with c >= 0, columns j = jtop down to 0 (v_j = 0 above jtop):
+ *   d_j' = d_j + c v_j^2,  beta = c v_j / d_j',
+ *   v_i -= v_j U_ij,  U_ij' = U_ij + beta v_i (new v_i),  i < j,
+ *   c   := c d_j / d_j'.
+ * Every D element only grows, so nothing can go non-positive: the update is
+ * unconditionally stable. A zero v_j changes nothing in column j (beta = 0,
+ * c unchanged) and is skipped. v is destroyed.
+ */
+static sc_status_t agee_turner(sc_ud_t *ud, sc_real_t c, sc_real_t *v, int jtop)
+{
+    int i, j;
+    for (j = jtop; j >= 0 && c > SC_R(0.0); j--) {
+        const sc_real_t sj = v[j];
+        sc_real_t dj, dt, b, beta, colsum = SC_R(0.0);
+        sc_real_t *col;
+        if (sj == SC_R(0.0)) {
+            continue;
+        }
+        dj = ud->d[j];
+        dt = dj + c * sj * sj;
+        b = c / dt;
+        beta = sj * b;
+        c = b * dj;
+        col = COL(ud->u, j);
+        for (i = 0; i < j; i++) {
+            const sc_real_t vi = v[i] - sj * col[i];
+            const sc_real_t unew = col[i] + beta * vi;
+            v[i] = vi;
+            col[i] = unew;
+            colsum += unew;
+        }
+        ud->d[j] = dt;
+        if (!sc_isfinite(dt) || !sc_isfinite(colsum) || !sc_isfinite(c)) {
+            ud->n = 0;
+            return SC_E_NAN;
+        }
+    }
+    return SC_OK;
+}
+
+sc_status_t sc_ud_rank1_update(sc_ud_t *ud, sc_real_t c, const sc_real_t *v)
+{
+    sc_real_t w[SC_UD_NMAX];
+    sc_status_t st = check_factor(ud);
+    int j, jtop = -1;
+    if (st != SC_OK) {
+        return st;
+    }
+    if (v == NULL) {
+        return SC_E_ARG;
+    }
+    if (!sc_isfinite(c)) {
+        return SC_E_NAN;
+    }
+    if (c < SC_R(0.0)) {
+        return SC_E_ARG;
+    }
+    for (j = 0; j < ud->n; j++) {
+        if (!sc_isfinite(v[j])) {
+            return SC_E_NAN;
+        }
+        w[j] = v[j];
+        if (v[j] != SC_R(0.0)) {
+            jtop = j;
+        }
+    }
+    st = check_d(ud);
+    if (st != SC_OK || c == SC_R(0.0)) {
+        return st;
+    }
+    return agee_turner(ud, c, w, jtop);
+}
+
+sc_status_t sc_ud_add_diag(sc_ud_t *ud, int k, sc_real_t q)
+{
+    sc_real_t w[SC_UD_NMAX];
+    sc_status_t st = check_factor(ud);
+    sc_real_t dk, dt, beta, shrink, colsum = SC_R(0.0);
+    sc_real_t *col;
+    int i;
+    if (st != SC_OK) {
+        return st;
+    }
+    if (k < 0 || k >= ud->n) {
+        return SC_E_DIM;
+    }
+    if (!sc_isfinite(q)) {
+        return SC_E_NAN;
+    }
+    if (q < SC_R(0.0)) {
+        return SC_E_ARG;
+    }
+    st = check_d(ud);
+    if (st != SC_OK || q == SC_R(0.0)) {
+        return st;
+    }
+    /* Column k of Agee-Turner with v = e_k (v_k = 1): d_k' = d_k + q,
+     * beta = q / d_k', v_i = -U_ik, U_ik' = U_ik (1 - beta) = U_ik d_k / d_k',
+     * then the general update of columns k-1..0 with c = q d_k / d_k'. */
+    dk = ud->d[k];
+    dt = dk + q;
+    beta = q / dt;
+    shrink = dk / dt;
+    col = COL(ud->u, k);
+    for (i = 0; i < k; i++) {
+        const sc_real_t unew = col[i] * shrink;
+        w[i] = -col[i];
+        col[i] = unew;
+        colsum += unew;
+    }
+    ud->d[k] = dt;
+    if (!sc_isfinite(dt) || !sc_isfinite(colsum)) {
+        ud->n = 0;
+        return SC_E_NAN;
+    }
+    return agee_turner(ud, beta * dk, w, k - 1);
+}
+
+sc_status_t sc_ud_reset_leading(sc_ud_t *ud, int k, const sc_real_t *var)
+{
+    int i, j;
+    if (ud == NULL || var == NULL) {
+        return SC_E_ARG;
+    }
+    if (ud->n < 1 || ud->n > SC_UD_NMAX || k < 1 || k > ud->n) {
+        return SC_E_DIM;
+    }
+    for (i = 0; i < k; i++) {
+        if (!sc_isfinite(var[i])) {
+            return SC_E_NAN;
+        }
+        if (!(var[i] > SC_R(0.0))) {
+            return SC_E_ARG;
+        }
+    }
+    for (j = 1; j < ud->n; j++) {
+        const int top = j < k ? j : k;
+        for (i = 0; i < top; i++) {
+            ud->u[SC_UD_IDX(i, j)] = SC_R(0.0);
+        }
+    }
+    for (i = 0; i < k; i++) {
+        ud->d[i] = var[i];
+    }
+    return SC_OK;
+}
+

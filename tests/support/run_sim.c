@@ -1,0 +1,112 @@
+/* run_sim.c - drive the library with the truth simulator. */
+#include <stdio.h>
+#include <string.h>
+#include <stdlib.h>
+#include <math.h>
+#include "run_sim.h"
+#include "sc_math.h"
+
+int run_sim_index(int k)
+{
+    const sc_state_info_t *inf = sc_state_info(k);
+    int i;
+    if (inf == NULL) {
+        return -1;
+    }
+    for (i = 0; i < SC_SIM_NP; i++) {
+        const char *n = sc_sim_param_name(i);
+        if (n != NULL && strcmp(n, inf->name) == 0) {
+            return i;
+        }
+    }
+    return -1;
+}
+
+int run_sim(const sc_sim_config_t *scfg, const sc_config_t *ccfg, run_sim_out_t *out)
+{
+    sc_sim_t *sim = malloc(sizeof *sim);
+    sc_calib_t *cal = malloc(sizeof *cal);
+    sc_sim_event_t ev;
+    int i, rc = 0;
+    sc_config_t cc = *ccfg;
+    const long ck = out->checkpoint_at;
+    memset(out, 0, sizeof *out);
+    out->checkpoint_at = ck;
+    /* the stream's own description, as imu_config_t would carry it */
+    cc.sample_rate_hz = (sc_real_t)scfg->sample_rate;
+    cc.dtheta_lsb = (sc_real_t)scfg->dtheta_lsb;
+    cc.dtheta_lsb_lo = (sc_real_t)(scfg->dtheta_lsb - (double)cc.dtheta_lsb);
+    cc.dv_lsb = (sc_real_t)scfg->dv_lsb;
+    cc.temp_lsb_c = (sc_real_t)scfg->temp_lsb;
+    cc.latitude_rad = (sc_real_t)scfg->latitude;
+    cc.gravity = (sc_real_t)scfg->gravity;
+    cc.t_ref_c = (sc_real_t)scfg->t_ref;
+    if (sim == NULL || cal == NULL || sc_sim_init(sim, scfg) != SC_OK
+        || sc_init(cal, &cc) != SC_OK) {
+        free(sim);
+        free(cal);
+        return -1;
+    }
+    while ((rc = sc_sim_next(sim, &ev)) == 1) {
+        if (ev.unit != 0) {
+            continue;
+        }
+        if (ev.type == SC_SIM_EV_IMU) {
+            (void)sc_push_imu(cal, ev.imu.utime, ev.imu.seq, ev.imu.dtheta, ev.imu.dv,
+                              (uint32_t)ev.imu.status);
+            out->imu_events++;
+            if (out->checkpoint_at > 0 && out->imu_events == out->checkpoint_at) {
+                /* save, wipe, restore into the same memory: a reset */
+                size_t n = sc_checkpoint_size(), len = 0;
+                uint8_t *buf = malloc(n);
+                if (buf == NULL || sc_checkpoint_save(cal, buf, n, &len) != SC_OK) {
+                    rc = -1;
+                    free(buf);
+                    break;
+                }
+                memset(cal, 0xA5, sizeof *cal);
+                out->checkpoint_status = sc_checkpoint_load(cal, buf, len);
+                free(buf);
+            }
+            if (sc_pending(cal)) {
+                (void)sc_step(cal);
+            }
+        } else {
+            const int16_t tc[6] = {ev.temp.accel[0], ev.temp.accel[1], ev.temp.accel[2],
+                                   ev.temp.gyro[0], ev.temp.gyro[1], ev.temp.gyro[2]};
+            (void)sc_push_temperature(cal, ev.temp.utime, tc, (uint32_t)ev.temp.status);
+            out->temp_events++;
+        }
+    }
+    sc_get_result(cal, &out->res);
+    for (i = 0; i < SC_N_PARAMS; i++) {
+        const int s = run_sim_index(SC_N_NAV + i);
+        out->truth[i] = s >= 0 ? sim->unit[0].p[s] : 0.0;
+        out->err[i] = (double)out->res.value[i] - out->truth[i];
+        out->sigma[i] = (double)out->res.sigma[i];
+        out->sigma0[i] = (double)out->res.sigma0[i];
+    }
+    free(sim);
+    free(cal);
+    return rc < 0 || out->checkpoint_status != SC_OK ? -1 : 0;
+}
+
+void run_sim_print(const run_sim_out_t *o)
+{
+    int i;
+    printf("%-20s %13s %13s %13s %13s %8s %8s  (%s)\n", "parameter", "truth", "error",
+           "sigma", "sigma0", "err/sig", "s0/sig", "internal units");
+    for (i = 0; i < SC_N_PARAMS; i++) {
+        const sc_state_info_t *inf = sc_state_info(SC_N_NAV + i);
+        const double u = (double)inf->si_per_unit;
+        printf("%-20s %13.5g %13.5g %13.5g %13.5g %8.2f %8.1f  %s\n", inf->name,
+               o->truth[i] / u, o->err[i] / u, o->sigma[i] / u, o->sigma0[i] / u,
+               o->err[i] / o->sigma[i], o->sigma0[i] / o->sigma[i], inf->eng_unit);
+    }
+    printf("samples %u used %u lost %u cycles %u meas used %u rejected %u numeric %u "
+           "realign %u late %u notemp %u\n",
+           o->res.counters.samples, o->res.counters.used, o->res.counters.lost,
+           o->res.counters.cycles, o->res.counters.meas_used, o->res.counters.meas_rejected,
+           o->res.counters.numeric_errors, o->res.counters.realignments,
+           o->res.counters.late_cycles, o->res.counters.no_temperature);
+}
