@@ -93,8 +93,8 @@ prereqs:
 
 # Every suite runs; the last line is "N passed, N failed" over all suites.
 test: prereqs
-	@$(MAKE) --no-print-directory tests
-	@bash scripts/run_tests.sh $(TEST_BIN)
+	@$(MAKE) --no-print-directory tests $(EXTRA_TEST_BIN)
+	@bash scripts/run_tests.sh $(TEST_BIN) $(EXTRA_TEST_BIN)
 
 bench: prereqs
 	@$(MAKE) --no-print-directory SC_REAL=$(SC_REAL) $(BENCH_BIN)
@@ -114,13 +114,13 @@ $(BUILD)/bench/report_accuracy: bench/report_accuracy.c $(TEST_SUPPORT_OBJ) $(LI
 size: lib
 	@size $(LIB_A) | awk 'NR==1 || /TOTALS/ {print} NR>1 && !/TOTALS/ {t+=$$1; d+=$$2; b+=$$3} END {printf "library total: text %d data %d bss %d bytes\n", t, d, b}' || true
 
-demo:
-	@echo "make demo: the host toolchain (generator -> LCM -> host_sim) is not built yet (issue 4)." >&2
-	@exit 2
-
-target target-test:
-	@echo "make $@: the Cortex-M4F target build is not implemented yet (firmware-target issue)." >&2
-	@exit 2
+# The host toolchain (LCM, generator, host_sim, demo) and the firmware
+# target (Cortex-M4F under QEMU) live in their own fragments. They may add
+# suites to EXTRA_TEST_BIN (run by `make test` after the library's) and
+# define demo, target, target-test.
+EXTRA_TEST_BIN :=
+include host_sim/host.mk
+include port/cortex-m4/target.mk
 
 install: lib
 	install -d $(DESTDIR)$(PREFIX)/include/selfcal $(DESTDIR)$(PREFIX)/lib/pkgconfig

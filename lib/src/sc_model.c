@@ -322,10 +322,36 @@ sc_status_t sc_model_build(const sc_model_acc_t *a, const sc_comp_t *c,
         }
     }
 
-    /* Measurement and its noise */
-    o->z[0] = dv_ref[0] / T / mg;
-    o->z[1] = dv_ref[1] / T / mg;
-    o->z[2] = (dv_ref[2] / T - env->gravity) / mg;
+    /* Measurement. The horizontal components carry the attitude. The third
+     * is the magnitude of the mean specific force, not its vertical
+     * component: in a pure rotation |C' f^| = |f_ref + C df| whatever the
+     * attitude, so the vertical channel is free of the -g |x_h|^2 / 2 term
+     * that the linear model misses. That term matters: a tilt about the
+     * table axis can stay unresolved at several mrad for a whole cycle
+     * (MEMS grade), which is 40-160 ug of systematic error. Its row is
+     * the accelerometer rows projected on the measured up direction. */
+    {
+        sc_real_t f[3], up[3], fn;
+        for (r = 0; r < 3; r++) {
+            f[r] = dv_ref[r] / T;
+        }
+        fn = sc_vec3_norm(f);
+        if (!(fn > SC_R(0.0)) || !sc_isfinite(fn)) {
+            return SC_E_NAN;
+        }
+        for (r = 0; r < 3; r++) {
+            up[r] = f[r] / fn;
+        }
+        o->z[0] = f[0] / mg;
+        o->z[1] = f[1] / mg;
+        o->z[2] = (fn - env->gravity) / mg;
+        for (i = 0; i < NS; i++) {
+            const int acc = (i >= SC_X_ACC_BIAS && i < SC_X_GYRO_BIAS)
+                            || (i >= SC_X_ACC_BIAS_TC && i < SC_X_GYRO_BIAS_TC);
+            o->H[2 * NS + i] = acc ? up[0] * o->H[i] + up[1] * o->H[NS + i] + up[2] * o->H[2 * NS + i]
+                                   : SC_R(0.0);
+        }
+    }
     o->r_mg2 = (env->acc_vrw * env->acc_vrw / T
                 + env->dv_lsb * env->dv_lsb / (SC_R(6.0) * T * T)) / (mg * mg);
     o->q_att_mrad2 = env->gyro_arw * env->gyro_arw * T / (si(SC_X_ATT) * si(SC_X_ATT));
