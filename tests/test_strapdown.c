@@ -10,8 +10,8 @@
  * carried, as a real sensor does. The corrections are rounded to sc_real_t,
  * as a float caller would compute them.
  *
- * Run time: about 2 s at -O2 and 5 s under ASan/UBSan for the whole suite
- * (six 3-hour runs of 1.08 million samples), so no run is shortened.
+ * Run time: about 2 s at -O2 and 4.5 s under ASan/UBSan for the whole
+ * suite (five 3-hour runs of 1.08 million samples), so no run is shortened.
  */
 #include <stdarg.h>
 #include <stddef.h>
@@ -628,6 +628,35 @@ static void test_interval_length_is_free_and_empty_intervals_are_harmless(void *
     printf("  [%s] same with the coning motion: max error %.4f arcsec\n", SC_REAL_NAME,
            r.max_err / ARCSEC);
     assert_true(r.max_err < ARCSEC);
+    /* long filter intervals (1 s, a half coning period): the integrator
+     * folds every SC_STRAPDOWN_FOLD_SAMPLES samples anyway; a single
+     * second-order rotation vector over 1 s would be 69 arcsec off here */
+    o.duration_s = LONG_RUN_S;
+    o.samples_per_interval = 100;
+    o.jitter = 0;
+    run(&m, &o, &r);
+    printf("  [%s] coning motion with 100-sample intervals, %.1f h: max error %.4f arcsec\n",
+           SC_REAL_NAME, o.duration_s / 3600, r.max_err / ARCSEC);
+    assert_true(r.max_err < ARCSEC);
+}
+
+/* Fast rotation: 0.07 rad per sample, so the integrator folds every 4
+ * samples on the SC_STRAPDOWN_FOLD_ANGLE_RAD limit instead of every 10
+ * (10-sample folds of 0.7 rad would leave 5.6 arcsec after 10 min). */
+static void test_fast_rotation_folds_by_angle_and_stays_below_1_arcsec(void **state)
+{
+    motion_t m;
+    run_opts_t o = {600.0, 10, 0, 0, 1, 0, 0};
+    run_result_t r;
+    (void)state;
+    spin_motion(&m);
+    m.rate = 400 * DEG;
+    run(&m, &o, &r);
+    printf("  [%s] 400 deg/s, 10 min (667 turns): max error %.4f arcsec (attitude output), "
+           "%.4f arcsec (per-sample C_mid)\n", SC_REAL_NAME, r.max_err / ARCSEC,
+           r.max_err_cmid / ARCSEC);
+    assert_true(r.max_err < ARCSEC);
+    assert_true(r.max_err_cmid < ARCSEC);
 }
 
 /* (c) */
@@ -696,7 +725,7 @@ static void test_attitude_correction_is_an_exact_rotation_and_round_trips(void *
     sample_t smp;
     sc_real_t q0r[4], qa[4], qb[4], qc[4];
     double qi0[4], qi1[4], qad[4], qbd[4], qx[4], qexp[4], d, n2;
-    const double x[3] = {2e-3, -1e-3, 3e-3}, xl[3] = {0.3, -0.2, 0.1};
+    const double x[3] = {2e-3, -1e-3, 3e-3}, xl[3] = {1.2, -0.8, 0.4};
     double mx[3];
     sc_real_t xr[3], mxr[3];
     int64_t t_us = 0;
@@ -758,7 +787,7 @@ static void test_attitude_correction_is_an_exact_rotation_and_round_trips(void *
     dq_rotvec(mx, qx);
     dq_mul(qx, qad, qexp);
     d = dq_angle(qbd, qexp);
-    printf("  [%s] correction by |x| = 0.37 rad: deviation from R(-x) C' %.2e rad\n",
+    printf("  [%s] correction by |x| = 1.5 rad: deviation from R(-x) C' %.2e rad\n",
            SC_REAL_NAME, d);
     assert_true(d < 5e-7);
 }
@@ -1024,6 +1053,7 @@ int main(void)
         cmocka_unit_test(test_constant_rotation_3h_error_below_1_arcsec),
         cmocka_unit_test(test_coning_motion_3h_error_below_1_arcsec),
         cmocka_unit_test(test_interval_length_is_free_and_empty_intervals_are_harmless),
+        cmocka_unit_test(test_fast_rotation_folds_by_angle_and_stays_below_1_arcsec),
         cmocka_unit_test(test_velocity_increment_at_rest_gives_gravity_in_reference_axes),
         cmocka_unit_test(test_attitude_correction_is_an_exact_rotation_and_round_trips),
         cmocka_unit_test(test_attitude_correction_within_an_interval),

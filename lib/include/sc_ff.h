@@ -13,10 +13,16 @@
  * arithmetic that rounds to nearest and evaluates in the declared type:
  *  - FLT_EVAL_METHOD must be 0 (SSE on x86-64, the Cortex-M4F FPU; not x87),
  *    checked below;
- *  - the compiler must not re-associate (no -ffast-math, checked below).
- *    Contraction into FMA (-ffp-contract=fast) is harmless here: every
- *    product that could be fused is exact by construction. GCC in an ISO
- *    mode (-std=c99) does not contract anyway.
+ *  - the compiler must not re-associate (no -ffast-math, checked below);
+ *  - the compiler must not contract a*b+c into an FMA (-ffp-contract=off):
+ *    in the Veltkamp split t = s*a; hi = t - (t - a), fusing s*a into the
+ *    subtractions changes hi and breaks the exactness of the two-product.
+ *    GCC in an ISO mode (-std=c99, as the Makefile builds) does not
+ *    contract; -std=gnu99 does by default on FMA targets (Cortex-M4F), so
+ *    such a build needs -ffp-contract=off. No macro reveals contraction;
+ *    the attitude tests of tests/test_strapdown.c catch it (built with
+ *    -mfma -ffp-contract=fast on x86-64, the float build's 3-hour error
+ *    was 19 arcsec instead of 0.07).
  *
  * Error bounds (u = 2^-24 in the float build, 2^-53 in the double build):
  * sc_ff_add is the "sloppy" add, with an ABSOLUTE error below about

@@ -255,9 +255,17 @@ sc_status_t sc_model_build(const sc_model_acc_t *a, const sc_comp_t *c,
         }
     }
 
-    /* Attitude columns of H: z = x x f_ref -> E: +g x_N, N: -g x_E */
-    o->H[0 * NS + SC_X_ATT + 1] = g_mg_per_rad * si(SC_X_ATT + 1);
-    o->H[1 * NS + SC_X_ATT + 0] = -g_mg_per_rad * si(SC_X_ATT + 0);
+    /* Attitude columns of H: z = xbar x f_ref -> E: +g xbar_N, N: -g xbar_E,
+     * with xbar = (I + [u^ x] T / 2) x(t1): the Earth-rate drift of x
+     * within the interval, seen at its mean time. */
+    for (j = 0; j < 3; j++) {
+        sc_real_t S[9], m_nj, m_ej;
+        sc_mat3_skew(env->u_hat, S);
+        m_nj = (j == 1 ? SC_R(1.0) : SC_R(0.0)) + SC_R(0.5) * T * S[3 + j];
+        m_ej = (j == 0 ? SC_R(1.0) : SC_R(0.0)) + SC_R(0.5) * T * S[j];
+        o->H[0 * NS + SC_X_ATT + j] = g_mg_per_rad * si(SC_X_ATT + j) * m_nj;
+        o->H[1 * NS + SC_X_ATT + j] = -g_mg_per_rad * si(SC_X_ATT + j) * m_ej;
+    }
 
     /* Horizontal Earth-rate error: dx/dt += du (rad/s per rad/s) */
     for (i = 0; i < 2; i++) {

@@ -5,11 +5,13 @@
  * Split of the work:
  *  - per sample (sc_strapdown_step, float): corrected increments, exact
  *    integer count sums, float-float correction sums, the coning term, the
- *    half-sample attitude C_start R(alpha + beta) R(-dtheta/2) with the
- *    Earth rotation since the interval start, and the velocity increment;
- *  - per interval (sc_strapdown_end_interval, float-float): the interval
- *    rotation vector, q(phi), the inertial quaternion update and
- *    renormalisation, and the float start attitude of the next interval.
+ *    mid-time attitude q_start q(phi_mid) with the Earth rotation since the
+ *    last fold, and the velocity increment (sculling);
+ *  - per fold (fold(), float-float; at every interval end and at least
+ *    every SC_STRAPDOWN_FOLD_SAMPLES samples or SC_STRAPDOWN_FOLD_ANGLE_RAD):
+ *    the rotation vector since the last fold, q(phi), the inertial
+ *    quaternion update and renormalisation, and the float start attitude
+ *    q_start = E(t) q_in for the samples that follow.
  */
 #include "sc_strapdown.h"
 #include "sc_math.h"
@@ -234,13 +236,13 @@ static void earth_quat(const sc_strapdown_t *sd, int64_t dt_us, sc_real_t E[4])
     (void)sc_quat_normalize(E);
 }
 
-/* q_start = E(t_start) * q_in (float), the reference attitude at the
- * interval start. */
+/* q_start = E(t_fold) * q_in (float), the reference attitude at the
+ * last fold. */
 static void refresh_start(sc_strapdown_t *sd)
 {
     sc_real_t E[4], qi[4];
     int i;
-    earth_quat(sd, sd->t_start_us - sd->t0_us, E);
+    earth_quat(sd, sd->t_fold_us - sd->t0_us, E);
     for (i = 0; i < 4; i++) {
         qi[i] = sd->q_in[i].hi;
     }
@@ -248,7 +250,7 @@ static void refresh_start(sc_strapdown_t *sd)
     (void)sc_quat_normalize(sd->q_start);
 }
 
-static void reset_interval(sc_strapdown_t *sd)
+static void reset_fold(sc_strapdown_t *sd)
 {
     int i;
     for (i = 0; i < 3; i++) {
@@ -256,10 +258,54 @@ static void reset_interval(sc_strapdown_t *sd)
         sd->sum_dtheta_corr[i] = sc_ff_make(SC_R(0.0), SC_R(0.0));
         sd->alpha[i] = SC_R(0.0);
         sd->beta[i] = SC_R(0.0);
-        sd->dv_ref[i] = SC_R(0.0);
     }
+    sd->n_fold = 0;
+    sd->t_fold_us = sd->t_us;
+}
+
+static void reset_interval(sc_strapdown_t *sd)
+{
+    sd->dv_ref[0] = SC_R(0.0);
+    sd->dv_ref[1] = SC_R(0.0);
+    sd->dv_ref[2] = SC_R(0.0);
     sd->n_samples = 0;
-    sd->t_start_us = sd->t_us;
+    sd->interval_us = 0;
+}
+
+/*
+ * The fold: rotates the float-float inertial attitude by the rotation
+ * vector accumulated since the last fold,
+ *   phi = sum(counts) * LSB + sum(corr) + beta   (float-float),
+ * and restarts the rotation accumulators and the float start attitude at
+ * t_us. Commits nothing unless it succeeds (SC_E_NAN: not finite, which
+ * finite inputs cannot produce). About 2.5 thousand instructions.
+ */
+static sc_status_t fold(sc_strapdown_t *sd)
+{
+    sc_ff_t phi[3], dq[4], qn[4];
+    int i;
+    if (sd->n_fold == 0) {
+        return SC_OK;
+    }
+    for (i = 0; i < 3; i++) {
+        phi[i] = sc_ff_mul(sc_ff_from_i64(sd->sum_dtheta_counts[i]), sd->dtheta_lsb);
+        phi[i] = sc_ff_add(phi[i], sd->sum_dtheta_corr[i]);
+        phi[i] = sc_ff_add_r(phi[i], sd->beta[i]);
+        if (!sc_isfinite(phi[i].hi) || !sc_isfinite(phi[i].lo)) {
+            return SC_E_NAN;
+        }
+    }
+    ff_quat_of_rotvec(phi, dq);
+    ff_quat_mul(sd->q_in, dq, qn);
+    if (ff_quat_normalize(qn) != SC_OK) {
+        return SC_E_NAN;
+    }
+    for (i = 0; i < 4; i++) {
+        sd->q_in[i] = qn[i];
+    }
+    reset_fold(sd);
+    refresh_start(sd);
+    return SC_OK;
 }
 
 static int lsb_ok(sc_real_t hi, sc_real_t lo)
@@ -309,6 +355,7 @@ sc_status_t sc_strapdown_init(sc_strapdown_t *sd, const sc_strapdown_config_t *c
         s.dv_prev[i] = SC_R(0.0);
     }
     s.have_prev = 0;
+    reset_fold(&s);
     reset_interval(&s);
     refresh_start(&s);
     s.magic = SC_STRAPDOWN_MAGIC;
@@ -344,6 +391,14 @@ sc_status_t sc_strapdown_step(sc_strapdown_t *sd,
     if (sd->n_samples >= SC_STRAPDOWN_MAX_SAMPLES) {
         return SC_E_STATE;
     }
+    if (sd->n_fold >= SC_STRAPDOWN_FOLD_SAMPLES ||
+        sd->alpha[0] * sd->alpha[0] + sd->alpha[1] * sd->alpha[1] + sd->alpha[2] * sd->alpha[2] >
+            SC_STRAPDOWN_FOLD_ANGLE_RAD * SC_STRAPDOWN_FOLD_ANGLE_RAD) {
+        sc_status_t st = fold(sd);
+        if (st != SC_OK) {
+            return st;
+        }
+    }
 
     /* Corrected increments (float; the exact sums are kept separately).
      * The first sample after init has no predecessor: it is taken as its
@@ -368,7 +423,13 @@ sc_status_t sc_strapdown_step(sc_strapdown_t *sd,
      * sample start to its mid time is th_m = 3/8 dtheta + 1/8 dtheta_prev,
      *   phi_mid = alpha + beta + th_m + 1/2 alpha x th_m.
      * Then the coning update, Savage's two-sample form:
-     *   beta += 1/2 (alpha + dtheta_prev/6) x dtheta,  alpha += dtheta. */
+     *   beta += 1/2 (alpha + dtheta_prev/6) x dtheta,  alpha += dtheta.
+     * The third-order terms of the composition log(exp(phi) exp(dtheta))
+     * (Baker-Campbell-Hausdorff: 1/2 beta x dtheta, 1/12 (alpha - dtheta)
+     * x (alpha x dtheta)) are left out: with folds limited to
+     * SC_STRAPDOWN_FOLD_ANGLE_RAD they changed the 3-hour error at 100 deg/s
+     * from 0.44 to 0.25 arcsec (double build; float 0.83 to 0.67) and
+     * nothing at 10 deg/s, for 2 more cross products per sample. */
     v3_lin2(SC_R(0.375), th, SC_R(0.125), thp, b);
     cross3(sd->alpha, b, c);
     r[0] = (sd->alpha[0] + sd->beta[0]) + (b[0] + SC_R(0.5) * c[0]);
@@ -386,11 +447,11 @@ sc_status_t sc_strapdown_step(sc_strapdown_t *sd,
     sd->sum_dtheta_corr[2] = sc_ff_add_r(sd->sum_dtheta_corr[2], dtheta_corr[2]);
 
     /* q_mid = (1, -u tau/2) q_start q(phi_mid): the Earth rotation from the
-     * interval start to the mid time, u = (0, u_n, u_u), (u tau)^2 < 1e-9
-     * neglected; (t_us - t_start) <= MAX_SAMPLES * MAX_DT_US fits int32. */
+     * last fold to the mid time, u = (0, u_n, u_u), (u tau)^2 < 1e-9
+     * neglected; t_us - t_fold <= FOLD_SAMPLES * MAX_DT_US fits int32. */
     quat_of_rotvec(r, qr);
     quat_mul(sd->q_start, qr, qm);
-    tau = ((sc_real_t)(int32_t)(sd->t_us - sd->t_start_us) + SC_R(0.5) * (sc_real_t)dt_us)
+    tau = ((sc_real_t)(int32_t)(sd->t_us - sd->t_fold_us) + SC_R(0.5) * (sc_real_t)dt_us)
           * SC_R(1e-6);
     ea = SC_R(-0.5) * tau * sd->earth_rate_n;
     eb = SC_R(-0.5) * tau * sd->earth_rate_u;
@@ -426,6 +487,8 @@ sc_status_t sc_strapdown_step(sc_strapdown_t *sd,
     v3_copy(th, sd->dtheta_prev);
     v3_copy(dv, sd->dv_prev);
     sd->n_samples++;
+    sd->n_fold++;
+    sd->interval_us += dt_us;
     sd->t_us += dt_us;
 
     if (C_mid != NULL) {
@@ -438,7 +501,7 @@ sc_status_t sc_strapdown_step(sc_strapdown_t *sd,
 
 sc_status_t sc_strapdown_end_interval(sc_strapdown_t *sd, sc_strapdown_interval_t *out)
 {
-    sc_ff_t phi[3], dq[4], qn[4];
+    sc_status_t st;
     int i;
     if (sd == NULL) {
         return SC_E_ARG;
@@ -446,46 +509,18 @@ sc_status_t sc_strapdown_end_interval(sc_strapdown_t *sd, sc_strapdown_interval_
     if (sd->magic != SC_STRAPDOWN_MAGIC) {
         return SC_E_STATE;
     }
-    if (sd->n_samples == 0) {
-        if (out != NULL) {
-            out->n_samples = 0;
-            out->duration_us = 0;
-            for (i = 0; i < 3; i++) {
-                out->dv_ref[i] = SC_R(0.0);
-                out->phi[i] = SC_R(0.0);
-            }
-        }
-        return SC_OK;
+    st = fold(sd); /* nothing to do for an empty interval */
+    if (st != SC_OK) {
+        return st;
     }
-
-    /* phi = sum(counts) * LSB + sum(corr) + beta, float-float */
-    for (i = 0; i < 3; i++) {
-        phi[i] = sc_ff_mul(sc_ff_from_i64(sd->sum_dtheta_counts[i]), sd->dtheta_lsb);
-        phi[i] = sc_ff_add(phi[i], sd->sum_dtheta_corr[i]);
-        phi[i] = sc_ff_add_r(phi[i], sd->beta[i]);
-        if (!sc_isfinite(phi[i].hi) || !sc_isfinite(phi[i].lo)) {
-            return SC_E_NAN;
-        }
-    }
-    ff_quat_of_rotvec(phi, dq);
-    ff_quat_mul(sd->q_in, dq, qn);
-    if (ff_quat_normalize(qn) != SC_OK) {
-        return SC_E_NAN;
-    }
-
     if (out != NULL) {
         out->n_samples = sd->n_samples;
-        out->duration_us = (int32_t)(sd->t_us - sd->t_start_us);
+        out->duration_us = sd->interval_us;
         for (i = 0; i < 3; i++) {
             out->dv_ref[i] = sd->dv_ref[i];
-            out->phi[i] = phi[i].hi;
         }
     }
-    for (i = 0; i < 4; i++) {
-        sd->q_in[i] = qn[i];
-    }
     reset_interval(sd);
-    refresh_start(sd);
     return SC_OK;
 }
 
