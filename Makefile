@@ -56,7 +56,7 @@ TEST_BIN := $(patsubst tests/%.c,$(BUILD)/tests/%,$(TEST_SRC))
 BENCH_SRC := $(wildcard bench/bench_*.c)
 BENCH_BIN := $(patsubst bench/%.c,$(BUILD)/bench/%,$(BENCH_SRC))
 
-.PHONY: all lib tests test bench size demo target target-test install clean help prereqs report
+.PHONY: all lib tests test bench size demo target target-test install clean help prereqs report golden
 
 all: lib tests
 
@@ -100,16 +100,25 @@ bench: prereqs
 	@$(MAKE) --no-print-directory SC_REAL=$(SC_REAL) $(BENCH_BIN)
 	@bash scripts/bench.sh $(BUILD)
 
-# Accuracy table of one simulated experiment: make report GRADE=nav|mems MODE=noisy|ideal SEED=1
+# Accuracy table of one simulated experiment:
+#   make report GRADE=nav|mems MODE=noisy|ideal SEED=1 PROFILE=self-heating|chamber|single-exp|ramp|constant
 GRADE ?= nav
 MODE ?= noisy
 SEED ?= 1
+PROFILE ?= self-heating
 report: $(BUILD)/bench/report_accuracy
-	@$(BUILD)/bench/report_accuracy $(GRADE) $(MODE) $(SEED)
+	@$(BUILD)/bench/report_accuracy $(GRADE) $(MODE) $(SEED) $(PROFILE)
 
 $(BUILD)/bench/report_accuracy: bench/report_accuracy.c $(TEST_SUPPORT_OBJ) $(LIB_A) | $(BUILD)/bench
 	$(CC) $(CPPFLAGS_LIB) -Itests/support -Itools/sim $(RELAXED) $(CFLAGS_COMMON) $< $(TEST_SUPPORT_OBJ) $(LIB_A) \
 	    $(LDFLAGS_COMMON) -lm -o $@
+
+# Rewrites tests/golden/ from the double build (review the diff: it is the
+# change indicator of every numerical change).
+golden:
+	@$(MAKE) --no-print-directory SC_REAL=double build/double/tests/test_calib
+	@SC_WRITE_GOLDEN=1 build/double/tests/test_calib >/dev/null 2>&1 || true
+	@git diff --stat tests/golden/ || true
 
 size: lib
 	@size $(LIB_A) | awk 'NR==1 || /TOTALS/ {print} NR>1 && !/TOTALS/ {t+=$$1; d+=$$2; b+=$$3} END {printf "library total: text %d data %d bss %d bytes\n", t, d, b}' || true
@@ -139,7 +148,8 @@ help:
 	@echo "  make demo         generator -> LCM -> host_sim -> report and plot"
 	@echo "  make bench        instruction counts (callgrind) side by side, with ratios"
 	@echo "  make size         text/data/bss of libselfcal.a"
-	@echo "  make report       accuracy table of one simulated run (GRADE= MODE= SEED=)"
+	@echo "  make report       accuracy table of one simulated run (GRADE= MODE= SEED= PROFILE=)"
+	@echo "  make golden       rewrite tests/golden/ from the double build (change indicator)"
 	@echo "  make target       Cortex-M4F build (CROSS_COMPILE=arm-none-eabi-)"
 	@echo "  make target-test  target tests under qemu-system-arm"
 	@echo "  make install      headers, libselfcal.a and selfcal.pc under PREFIX=$(PREFIX)"

@@ -1,5 +1,6 @@
 /* report_accuracy.c - one simulated experiment through the library, and its
- * accuracy table (make report GRADE=nav|mems MODE=noisy|ideal SEED=n). */
+ * accuracy table (make report GRADE=nav|mems MODE=noisy|ideal SEED=n PROFILE=self-heating|
+ * chamber|single-exp|ramp|constant). */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -18,9 +19,21 @@ int main(int argc, char **argv)
     }
     s.grade = mems ? SC_GRADE_MEMS : SC_GRADE_NAV;
     s.seed = argc > 3 ? strtoull(argv[3], NULL, 10) : 1;
-    if (getenv("ZERO")) s.truth_mode = SC_SIM_TRUTH_ZERO;
-    if (getenv("CONST")) sc_sim_temp_constant(&s.temp, 25.0);
-    if (getenv("STATIC")) { sc_sim_plan_clear(&s); sc_sim_plan_static(&s, 600.0); }
+    if (argc > 4) {
+        const char *p = argv[4];
+        if (strcmp(p, "chamber") == 0) {
+            sc_sim_temp_chamber(&s.temp);
+        } else if (strcmp(p, "single-exp") == 0) {
+            sc_sim_temp_single_exp(&s.temp);
+        } else if (strcmp(p, "ramp") == 0) {
+            sc_sim_temp_ramp(&s.temp, 0.005);
+        } else if (strcmp(p, "constant") == 0) {
+            sc_sim_temp_constant(&s.temp, 25.0);
+        } else if (strcmp(p, "self-heating") != 0) {
+            fprintf(stderr, "unknown profile %s\n", p);
+            return 2;
+        }
+    }
     sc_config_default(&c, s.grade);
     if (run_sim(&s, &c, o) != 0) {
         fprintf(stderr, "run failed\n");

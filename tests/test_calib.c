@@ -174,6 +174,149 @@ static void test_bad_samples_rejected_and_counted(void **state)
     }
 }
 
+static int tdot_index(int axis)
+{
+    return SC_X_GYRO_BIAS_TDOT + axis - SC_N_NAV;
+}
+
+static void profile_ratios(void (*prof)(sc_sim_temp_cfg_t *), double ramp, double ratio[3])
+{
+    sc_sim_config_t s;
+    sc_config_t c;
+    int a;
+    setup_run(SC_GRADE_NAV, 0, 1, &s, &c);
+    if (prof != NULL) {
+        prof(&s.temp);
+    } else {
+        sc_sim_temp_ramp(&s.temp, ramp);
+    }
+    assert_int_equal(run_sim(&s, &c, &g_out), 0);
+    for (a = 0; a < 3; a++) {
+        ratio[a] = g_out.sigma0[tdot_index(a)] / g_out.sigma[tdot_index(a)];
+    }
+}
+
+/* MODEL.md's observability facts: with a single exponential dT/dt is an
+ * affine function of T, with a single ramp it is constant, so the drift's
+ * dependence on dT/dt cannot be told from the bias and its temperature
+ * coefficient: gyro.bias_tdot's sigma barely shrinks. A chamber sawtooth
+ * (both signs of dT/dt) separates them. */
+static void test_degenerate_profiles_do_not_separate_bias_tdot(void **state)
+{
+    double r_exp[3], r_ramp[3], r_ch[3], r_sh[3];
+    int a;
+    (void)state;
+    profile_ratios(sc_sim_temp_single_exp, 0.0, r_exp);
+    profile_ratios(NULL, 0.005, r_ramp);
+    profile_ratios(sc_sim_temp_chamber, 0.0, r_ch);
+    profile_ratios(sc_sim_temp_self_heating, 0.0, r_sh);
+    printf("    sigma0/sigma of gyro.bias_tdot x y z:\n"
+           "      single exponential %5.1f %5.1f %5.1f\n"
+           "      single ramp        %5.1f %5.1f %5.1f\n"
+           "      self-heating       %5.1f %5.1f %5.1f   (several time constants)\n"
+           "      chamber sawtooth   %5.1f %5.1f %5.1f\n",
+           r_exp[0], r_exp[1], r_exp[2], r_ramp[0], r_ramp[1], r_ramp[2],
+           r_sh[0], r_sh[1], r_sh[2], r_ch[0], r_ch[1], r_ch[2]);
+    for (a = 0; a < 3; a++) {
+        assert_true(r_exp[a] < 1.5);
+        assert_true(r_ramp[a] < 1.2);
+        assert_true(r_ch[a] > 10.0);
+        assert_true(r_sh[a] > r_exp[a]);
+    }
+}
+
+/* Heading (MODEL.md): gyrocompassing with a 1 deg/h bias leaves an azimuth
+ * uncertainty of about 0.1 rad, and a filter linearised in azimuth would
+ * then bias the along-axis gyro bias by several sigmas. Here the azimuth is
+ * never linearised (docs/MODEL-NOTES.md): the static period leaves the
+ * horizontal Earth rate known only to the gyro bias, i.e. the azimuth to
+ * ~0.1 rad, and the gyro biases end up consistent with their sigmas over
+ * several seeds. */
+static void test_heading_uncertainty_of_gyrocompassing_keeps_gyro_biases_consistent(void **state)
+{
+    const uint64_t seeds[] = {11, 12, 13, 14, 15};
+    double worst = 0.0, az;
+    int k, a;
+    (void)state;
+    {
+        sc_sim_config_t s;
+        sc_config_t c;
+        const double uh = 7.292115e-5 * cos(0.97302106);
+        setup_run(SC_GRADE_NAV, 0, 11, &s, &c);
+        sc_sim_plan_clear(&s);
+        sc_sim_plan_static(&s, 120.0);
+        assert_int_equal(run_sim(&s, &c, &g_out), 0);
+        /* the horizontal Earth rate's error across north is the azimuth */
+        az = (double)g_out.res.earth_sigma[0] / uh;
+        printf("    after 120 s static: azimuth sigma %.3f rad (earth.e sigma %.3f deg/h)\n", az,
+               (double)g_out.res.earth_sigma[0] / 4.84813681109536e-6);
+        assert_true(az > 0.05 && az < 0.3);
+    }
+    for (k = 0; k < 5; k++) {
+        sc_sim_config_t s;
+        sc_config_t c;
+        setup_run(SC_GRADE_NAV, 0, seeds[k], &s, &c);
+        assert_int_equal(run_sim(&s, &c, &g_out), 0);
+        for (a = 0; a < 3; a++) {
+            const int i = SC_X_GYRO_BIAS + a - SC_N_NAV;
+            const double r = g_out.err[i] / g_out.sigma[i];
+            if (fabs(r) > worst) {
+                worst = fabs(r);
+            }
+        }
+    }
+    printf("    gyro.bias x y z over 5 seeds: worst |error|/sigma %.2f\n", worst);
+    assert_true(worst < 3.5);
+}
+
+/* The golden result (tests/golden/nav_seed5.txt, written by the double
+ * build with `make golden`): a change indicator in the double build (any
+ * numerical change shows, tolerance 1e-6 sigma), and the float32 build's
+ * agreement with double (estimates within 0.1 sigma, sigmas within 1 %). */
+static void test_float_and_double_agree_with_golden(void **state)
+{
+    sc_sim_config_t s;
+    sc_config_t c;
+    FILE *f;
+    char name[64];
+    double v, sg, worst_v = 0.0, worst_s = 0.0;
+    int i, n = 0;
+    (void)state;
+    setup_run(SC_GRADE_NAV, 0, 5, &s, &c);
+    assert_int_equal(run_sim(&s, &c, &g_out), 0);
+    if (getenv("SC_WRITE_GOLDEN") != NULL) {
+        f = fopen("tests/golden/nav_seed5.txt", "w");
+        assert_non_null(f);
+        for (i = 0; i < SC_N_PARAMS; i++) {
+            fprintf(f, "%s %.17g %.17g\n", sc_state_info(SC_N_NAV + i)->name,
+                    (double)g_out.res.value[i], (double)g_out.res.sigma[i]);
+        }
+        fclose(f);
+        skip();
+    }
+    f = fopen("tests/golden/nav_seed5.txt", "r");
+    assert_non_null(f);
+    while (fscanf(f, "%63s %lf %lf", name, &v, &sg) == 3) {
+        const int k = sc_state_index(name);
+        double dv, ds;
+        assert_true(k >= SC_N_NAV);
+        dv = fabs((double)g_out.res.value[k - SC_N_NAV] - v) / sg;
+        ds = fabs((double)g_out.res.sigma[k - SC_N_NAV] - sg) / sg;
+        if (dv > worst_v) worst_v = dv;
+        if (ds > worst_s) worst_s = ds;
+        n++;
+    }
+    fclose(f);
+    assert_int_equal(n, SC_N_PARAMS);
+    printf("    %s build against the double golden: estimates within %.2e sigma, sigmas within %.2e\n",
+           SC_REAL_NAME, worst_v, worst_s);
+#if SC_REAL_DOUBLE
+    assert_true(worst_v < 1e-6 && worst_s < 1e-6);
+#else
+    assert_true(worst_v < 0.1 && worst_s < 0.01);
+#endif
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -182,6 +325,9 @@ int main(void)
         cmocka_unit_test(test_checkpoint_resume_is_bit_exact),
         cmocka_unit_test(test_checkpoint_corrupted_or_truncated_is_refused),
         cmocka_unit_test(test_bad_samples_rejected_and_counted),
+        cmocka_unit_test(test_degenerate_profiles_do_not_separate_bias_tdot),
+        cmocka_unit_test(test_heading_uncertainty_of_gyrocompassing_keeps_gyro_biases_consistent),
+        cmocka_unit_test(test_float_and_double_agree_with_golden),
     };
     return cmocka_run_group_tests_name("calib", tests, NULL, NULL);
 }

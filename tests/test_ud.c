@@ -12,8 +12,9 @@
  * double Joseph reference itself has an absolute error of a few eps
  * ||P_prior||, which relative to a nearly singular posterior (a very
  * accurate measurement at small n) reached 4e-12 while Bierman's own error,
- * checked once against a long-double reference, stayed below 2.2e-15 for
- * every kappa; measured relative to the prior the reference is good to ~1e-15.
+ * checked once offline against a long-double reference (not part of this
+ * suite), stayed below 2.2e-15 for every kappa; measured relative to the
+ * prior the reference is good to ~1e-15.
  *
  * Problems: P = Q diag(lambda) Q^T with Q random orthogonal and lambda
  * log-spaced from 1 to 1/kappa (ref_random_spd), n = 1..SC_UD_NMAX (39).
@@ -26,12 +27,17 @@
  *   double build: 1e-12 for every operation and every kappa <= 1e8 (the
  *     brief's requirement is 1e-10 when well conditioned). These operations
  *     are backward stable, so their error relative to ||P|| does not grow
- *     with kappa; observed errors are ~1e-15.
+ *     with kappa; observed errors are at most 2e-15.
  *   float build: 2e-5 (about 170 eps_float) for every kappa <= 1e8, same
- *     reason; observed errors are ~1e-6.
- *   dense factorisation from a dense P: same tolerance, but in float a
- *     dense P with kappa >= 1e7 is not positive definite after rounding to
- *     float, so the float build tests sc_ud_factor for kappa <= 1e6 only.
+ *     reason; observed errors are at most 1.6e-6.
+ *   dense factorisation from a dense P: same tolerance, but rounding a P of
+ *     kappa = 1e8 to float can leave it indefinite (its smallest eigenvalue
+ *     is below the rounding error; seen in 3 of 190 random P, none at 1e7),
+ *     where SC_E_NOT_POSDEF is the right answer, so the float build tests
+ *     sc_ud_factor for kappa <= 1e6.
+ *   structured vs dense Thornton ("equal to rounding"): relative P
+ *     difference <= 50 n eps, factor elements within 100 n eps.
+ *   float32 stress case: see the comment above its test.
  */
 #include <stdarg.h>
 #include <stddef.h>
@@ -135,7 +141,7 @@ static int same_factor(const sc_ud_t *a, const sc_ud_t *b)
     if (n < 1 || n > NM) {
         return 1;
     }
-    return memcmp(a->u, b->u, sizeof(sc_real_t) * (size_t)SC_UD_ULEN(n)) == 0 &&
+    return memcmp(a->u, b->u, sizeof(sc_real_t) * (size_t)SC_UD_NPACKED(n)) == 0 &&
            memcmp(a->d, b->d, sizeof(sc_real_t) * (size_t)n) == 0;
 }
 
@@ -210,6 +216,51 @@ static void random_structured_phi(ref_rng_t *g, int n, int m, double *phi_top, d
             phi[i * n + j] = phi_top[i * n + j];
         }
     }
+}
+
+/* ---- the reference itself ---------------------------------------------- */
+
+/* The helpers other tests rely on do what ref_dense.h says: requested
+ * condition number, determinism, Cholesky / U-D factor round trips,
+ * rejection of an indefinite matrix, an accurate quadratic form. */
+static void test_reference_helpers_behave_as_documented(void **state)
+{
+    static double P[NM * NM], L[NM * NM], U[NM * NM], Pr[NM * NM], LLt[NM * NM];
+    double D[NM], h[NM], a, b, c;
+    ref_rng_t g, g2;
+    int i;
+    (void)state;
+    ref_rng_seed(&g, 7);
+    g2 = g;
+    a = ref_rng_normal(&g);
+    assert_true(a == ref_rng_normal(&g2)); /* same seed, same stream */
+    ref_rng_seed(&g, 7);
+    assert_true(a == ref_rng_normal(&g));
+    ref_random_spd(&g, NM, 1e6, 2.0, P);
+    c = ref_cond_spd(NM, P);
+    assert_true(fabs(c / 1e6 - 1.0) < 1e-6);
+    assert_int_equal(ref_cholesky(NM, P, L), 0);
+    ref_mat_mul_bt(NM, NM, NM, L, L, LLt);
+    assert_true(ref_rel_err_fro(NM, NM, LLt, P) < 1e-14);
+    assert_int_equal(ref_ud_factor(NM, P, U, D), 0);
+    ref_ud_to_cov(NM, U, D, Pr);
+    assert_true(ref_rel_err_max(NM, NM, Pr, P) < 1e-14);
+    P[5 * NM + 5] = -1.0;
+    assert_int_equal(ref_cholesky(NM, P, NULL), 6);
+    /* (1e16 + 1 - 1e16) * 1 : plain double gives 0 or 2, the accurate sum 1 */
+    {
+        const double x[3] = {1e16, 1.0, -1e16}, y[3] = {1.0, 1.0, 1.0};
+        assert_true(ref_dot_accurate(3, x, y) == 1.0);
+    }
+    for (i = 0; i < NM; i++) {
+        h[i] = ref_rng_normal(&g);
+    }
+    ref_random_spd(&g, NM, 1e2, 1.0, P);
+    b = 0.0;
+    for (i = 0; i < NM * NM; i++) {
+        b += h[i / NM] * P[i] * h[i % NM];
+    }
+    assert_true(fabs(ref_quad_form(NM, P, h) - b) <= 1e-13 * fabs(b));
 }
 
 /* ---- factorisation, reconstruction -------------------------------------- */
@@ -571,7 +622,7 @@ static void test_structured_equals_dense_thornton_on_calibration_shape(void **st
                     }
                     assert_true(de <= tol_eq);
                 }
-                for (i = 0; i < SC_UD_ULEN(n); i++) {
+                for (i = 0; i < SC_UD_NPACKED(n); i++) {
                     double ue = fabs((double)us.u[i] - (double)ud.u[i]);
                     if (ue > worst_f) {
                         worst_f = ue;
@@ -741,6 +792,55 @@ static void test_add_diag_matches_rank1_with_unit_vector(void **state)
         }
     }
     printf("    add_diag vs P + q e_k e_k': max rel P error %.1e (tol %.0e)\n", worst, TOL_P);
+}
+
+/* P(0:k, 0:k) = diag(var), P(0:k, k:n) = 0, the trailing block unchanged
+ * bit for bit; errors leave the factor unchanged. */
+static void test_reset_leading_gives_fresh_uncorrelated_leading_states(void **state)
+{
+    static double P0[NM * NM], P1[NM * NM];
+    sc_real_t var[NM];
+    const int n = NM, ks[3] = {1, 3, NM};
+    ref_rng_t g;
+    int t, i, j;
+    (void)state;
+    ref_rng_seed(&g, 450);
+    for (i = 0; i < n; i++) {
+        var[i] = (sc_real_t)(0.25 + i);
+    }
+    for (t = 0; t < 3; t++) {
+        const int k = ks[t];
+        sc_ud_t ud, ud0;
+        random_factor(&g, n, 1e4, &ud, P0);
+        ud0 = ud;
+        assert_int_equal(sc_ud_reset_leading(&ud, k, var), SC_OK);
+        ud_to_double(&ud, P1);
+        for (i = 0; i < n; i++) {
+            for (j = 0; j < n; j++) {
+                if (i < k || j < k) {
+                    assert_true(P1[i * n + j] == (i == j ? (double)var[i] : 0.0));
+                } else {
+                    assert_true(P1[i * n + j] == P0[i * n + j]);
+                }
+            }
+        }
+        for (j = k; j < n; j++) {
+            for (i = k; i < j; i++) {
+                assert_true(ud.u[SC_UD_IDX(i, j)] == ud0.u[SC_UD_IDX(i, j)]);
+            }
+            assert_true(ud.d[j] == ud0.d[j]);
+        }
+        ud = ud0;
+        assert_int_equal(sc_ud_reset_leading(&ud, 0, var), SC_E_DIM);
+        assert_int_equal(sc_ud_reset_leading(&ud, n + 1, var), SC_E_DIM);
+        assert_int_equal(sc_ud_reset_leading(&ud, k, NULL), SC_E_ARG);
+        var[0] = 0;
+        assert_int_equal(sc_ud_reset_leading(&ud, k, var), SC_E_ARG);
+        var[0] = (sc_real_t)NAN;
+        assert_int_equal(sc_ud_reset_leading(&ud, k, var), SC_E_NAN);
+        var[0] = (sc_real_t)0.25;
+        assert_true(same_factor(&ud, &ud0));
+    }
 }
 
 /* ---- float32 stress case ------------------------------------------------- */
@@ -1135,11 +1235,37 @@ static void test_unchanged_check_catches_one_ulp_change(void **state)
     random_factor(&g, NM, 1e2, &a, P0);
     b = a;
     assert_true(same_factor(&a, &b));
-    b.u[SC_UD_ULEN(NM) - 1] = next_up(b.u[SC_UD_ULEN(NM) - 1]);
+    b.u[SC_UD_NPACKED(NM) - 1] = next_up(b.u[SC_UD_NPACKED(NM) - 1]);
     assert_false(same_factor(&a, &b));
     b = a;
     b.d[0] = next_up(b.d[0]);
     assert_false(same_factor(&a, &b));
+}
+
+/* For n = 1 the packed U is empty; the one array slot (and the workspace's)
+ * is not part of the factor, and garbage there must not matter. */
+static void test_unused_storage_of_one_state_is_ignored(void **state)
+{
+    sc_real_t P[1] = {2}, phi[1] = {3}, q[1] = {1}, G[1] = {1}, pt[SC_UD_MMAX * 2] = {1, 0};
+    sc_ud_t ud;
+    (void)state;
+    memset(&ud, 0, sizeof ud);
+    ud.u[0] = (sc_real_t)NAN;
+    assert_int_equal(sc_ud_factor(&ud, 1, P), SC_OK);
+    ud.u[0] = (sc_real_t)NAN;
+    dws.u[0] = (sc_real_t)NAN;
+    assert_int_equal(sc_ud_thornton(&ud, phi, 1, G, q, &dws), SC_OK);
+    assert_close(ud.d[0], 19.0, 0.0); /* 3 * 2 * 3 + 1 */
+    /* m = 1 of n = 2: the 1 x 1 MWGS leaves ws->ua unused */
+    sws.ua[0] = (sc_real_t)NAN;
+    P[0] = 1;
+    assert_int_equal(sc_ud_init_diag(&ud, 1, P), SC_OK);
+    {
+        sc_real_t var[2] = {1, 1};
+        assert_int_equal(sc_ud_init_diag(&ud, 2, var), SC_OK);
+    }
+    assert_int_equal(sc_ud_time_update_structured(&ud, 1, pt, 1, G, q, &sws), SC_OK);
+    assert_close(ud.d[0], 2.0, 0.0);
 }
 
 /* ---- error paths ----------------------------------------------------------- */
@@ -1280,7 +1406,7 @@ static void test_nan_inputs_are_rejected_and_leave_factors_unchanged(void **stat
             P[i] = (sc_real_t)P0[i];
             phi[i] = (sc_real_t)((i % (n + 1)) == 0);
         }
-        for (i = 0; i < n; i++) {
+        for (i = 0; i < NM; i++) { /* whole arrays: they are compared whole */
             h[i] = (sc_real_t)0.5;
             x[i] = (sc_real_t)0.1;
             v[i] = 1;
@@ -1431,6 +1557,7 @@ static void test_non_positive_D_is_reported(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_reference_helpers_behave_as_documented),
         cmocka_unit_test(test_factor_reconstructs_P),
         cmocka_unit_test(test_factor_reads_only_upper_triangle),
         cmocka_unit_test(test_to_cov_and_variances_match_factors),
@@ -1445,6 +1572,7 @@ int main(void)
         cmocka_unit_test(test_structured_leaves_lower_block_untouched),
         cmocka_unit_test(test_rank1_matches_dense_sum),
         cmocka_unit_test(test_add_diag_matches_rank1_with_unit_vector),
+        cmocka_unit_test(test_reset_leading_gives_fresh_uncorrelated_leading_states),
         cmocka_unit_test(test_float32_stress_ud_stays_posdef_where_conventional_fails),
         cmocka_unit_test(test_reconstruction_check_catches_nudged_U_element),
         cmocka_unit_test(test_bierman_check_catches_scaled_D),
@@ -1453,6 +1581,7 @@ int main(void)
         cmocka_unit_test(test_rank1_check_catches_nudged_U_element),
         cmocka_unit_test(test_stress_check_catches_conventional_update),
         cmocka_unit_test(test_unchanged_check_catches_one_ulp_change),
+        cmocka_unit_test(test_unused_storage_of_one_state_is_ignored),
         cmocka_unit_test(test_dimension_errors_are_reported),
         cmocka_unit_test(test_null_arguments_are_rejected),
         cmocka_unit_test(test_out_of_range_arguments_are_rejected),

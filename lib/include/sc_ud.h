@@ -13,6 +13,7 @@
  *   sc_ud_time_update_structured time update, Phi = [[A, B], [0, I]]    m n^2 / 2
  *   sc_ud_rank1_update           P + c v v^T (Agee-Turner), c >= 0     n^2
  *   sc_ud_add_diag               P + q e_k e_k^T                        k^2
+ *   sc_ud_reset_leading          fresh variances for the first k states k n (stores)
  *
  * Storage. U's strictly upper triangle is packed column by column:
  *   U(i, j), 0 <= i < j < n, lives at u[SC_UD_IDX(i, j)] = u[j*(j-1)/2 + i],
@@ -52,10 +53,13 @@
  *   - a float build (SC_REAL_DOUBLE = 0) does all arithmetic in float.
  *
  * Numerics: the factor form keeps P symmetric and positive definite by
- * construction, and the algorithms work with the square root of P's
- * dynamic range, which is what lets float32 hold a condition number of 1e8
- * and more where the conventional P - K h P update fails (see test_ud.c,
- * test_float32_stress_ud_stays_posdef_where_conventional_fails).
+ * construction (every D element is checked > 0), and like a Cholesky factor
+ * U D^(1/2) has only the square root of P's condition number, which is what
+ * lets float32 carry a P with condition number 1e8 and beyond where the
+ * conventional P - K h P update fails: in test_ud.c's stress case
+ * (condition number 3e12) the float32 U-D filter keeps every variance along
+ * the measured directions within 5.1e-4 relative of the exact value, while
+ * the conventional float32 update turns them negative.
  */
 #ifndef SC_UD_H
 #define SC_UD_H
@@ -65,9 +69,13 @@
 /* Packed index of U(i, j), 0 <= i < j. */
 #define SC_UD_IDX(i, j) ((j) * ((j) - 1) / 2 + (i))
 
-/* Length of the packed strict upper triangle for n states (at least 1, so
- * that n = 1 still gives a legal C array). */
-#define SC_UD_ULEN(n) ((n) > 1 ? (n) * ((n) - 1) / 2 : 1)
+/* Number of U elements of n states, n(n-1)/2 (0 for n = 1). */
+#define SC_UD_NPACKED(n) ((n) * ((n) - 1) / 2)
+
+/* Array length for the packed U of up to n states: SC_UD_NPACKED(n), but at
+ * least 1 so that n = 1 still gives a legal C array (that element is then
+ * not part of the factor: loop over SC_UD_NPACKED, not SC_UD_ULEN). */
+#define SC_UD_ULEN(n) ((n) > 1 ? SC_UD_NPACKED(n) : 1)
 
 /* The factors of one covariance. Size: sizeof(int) + (SC_UD_ULEN(NMAX) +
  * NMAX) reals, e.g. 3124 bytes for n = 39 in float (plus padding). Copy it
@@ -91,8 +99,8 @@ typedef struct {
 } sc_ud_dense_ws_t;
 
 /* Workspace of sc_ud_time_update_structured: the first m rows of Phi U
- * (m x n) and the m x (m + r) Gram-Schmidt block. For n = 39, m = 3, r = 6:
- * 117 + 27 + 9 + 9 + 3 + 3 reals = 672 bytes in float. */
+ * (m x n, staged column-major) and the m x (m + r) Gram-Schmidt block. For
+ * n = 39, m = 3, r = 6: 117 + 27 + 9 + 9 + 3 + 3 reals = 672 bytes in float. */
 typedef struct {
     sc_real_t top[SC_UD_MMAX * SC_UD_NMAX];
     sc_real_t w[SC_UD_MMAX * (SC_UD_MMAX + SC_UD_RMAX)];
@@ -160,7 +168,9 @@ sc_status_t sc_ud_variances(const sc_ud_t *ud, sc_real_t *var);
  * (non-finite h, z, r, gate, x or factor element, or non-finite nu / s),
  * SC_E_NOT_POSDEF (a D element of the factor <= 0, or an updated D element
  * underflowing to 0, e.g. r and D near the smallest normal number).
- * Cost: 1.5 n^2 + O(n) multiply-adds and 2n divisions; stack 3n reals.
+ * Cost: 1.5 n^2 + O(n) multiply-adds and n divisions; stack 3n reals
+ * (468 bytes in float for n = 39). For n = 39 about 12k x86-64
+ * instructions (make bench).
  */
 sc_status_t sc_ud_bierman_update(sc_ud_t *ud, sc_real_t *x, const sc_real_t *h,
                                  sc_real_t z, sc_real_t r, sc_real_t gate,
@@ -220,7 +230,8 @@ sc_status_t sc_ud_thornton(sc_ud_t *ud, const sc_real_t *phi, int r,
  * <= 0: A singular without noise on that direction).
  * Cost: m n (n - 1) / 2 multiply-adds for the first m rows of Phi U, plus
  * O(m^2 (m + r)); m divisions. For n = 39, m = 3: about 2.3k multiply-adds,
- * against about 94k for sc_ud_thornton.
+ * against about 94k for sc_ud_thornton (make bench: about 10.6k against
+ * 682k x86-64 instructions, r = 3).
  */
 sc_status_t sc_ud_time_update_structured(sc_ud_t *ud, int m, const sc_real_t *phi_top,
                                          int r, const sc_real_t *Ga, const sc_real_t *q,

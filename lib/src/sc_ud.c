@@ -13,14 +13,30 @@
  * the first store: inputs, the existing D, every new D element and the
  * innovation. What can still fail afterwards is overflow of a U element or
  * of x, which with finite factors needs P entries near the real type's
- * range; that is detected (a running sum per column) and the factor is
- * marked invalid (n = 0). The time updates compute into the workspace and
- * commit at the end.
+ * range; that is detected (through the gain vector in Bierman's update, a
+ * per-column sum in Agee-Turner's) and the factor is marked invalid
+ * (n = 0). The time updates compute into the workspace and commit at the
+ * end.
+ *
+ * Cost: the inner loops of the production kernels (Bierman, structured
+ * time update) are register-blocked -- two columns of U per sweep, three
+ * rows of Phi per sweep -- and carry an unroll hint; the dense Thornton
+ * path is the plain textbook loop nest (it is the reference).
  */
 #include "sc_ud.h"
 #include "sc_math.h"
 
 #define COL(u, j) ((u) + SC_UD_IDX(0, (j)))
+
+/* Unroll hint for the O(n^2) inner loops of the production kernels (GCC
+ * and clang; other compilers get plain loops). Halves their loop-control
+ * instructions; the compiler generates the remainder iteration. */
+#if defined(__GNUC__) && (__GNUC__ >= 8 || defined(__clang__))
+#define SC_UD_PRAGMA(x) _Pragma(#x)
+#define SC_UD_UNROLL2 SC_UD_PRAGMA(GCC unroll 2)
+#else
+#define SC_UD_UNROLL2
+#endif
 
 static int n_ok(int n)
 {
@@ -94,7 +110,7 @@ sc_status_t sc_ud_init_diag(sc_ud_t *ud, int n, const sc_real_t *var)
             return SC_E_NOT_POSDEF;
         }
     }
-    for (j = 0; j < SC_UD_ULEN(n); j++) {
+    for (j = 0; j < SC_UD_NPACKED(n); j++) {
         ud->u[j] = SC_R(0.0);
     }
     for (j = 0; j < n; j++) {
@@ -159,7 +175,7 @@ sc_status_t sc_ud_factor(sc_ud_t *ud, int n, const sc_real_t *P)
             ud->d[k] -= beta * ukj;
         }
     }
-    for (j = 0; j < SC_UD_ULEN(n); j++) {
+    for (j = 0; j < SC_UD_NPACKED(n); j++) {
         if (!sc_isfinite(ud->u[j])) {
             ud->n = 0;
             return SC_E_NAN;
@@ -251,9 +267,30 @@ sc_status_t sc_ud_variances(const sc_ud_t *ud, sc_real_t *var)
  * place. Because c accumulates the NEW U elements, a U_ij' that overflowed
  * leaves c_i non-finite for good (inf and NaN absorb every later addition),
  * so checking K = c once at the end detects it without a test in the inner
- * loop. c and k share one array: c_j takes the value k_j exactly when
+ * loop (the one blind spot would be k_j underflowing to 0 while f_j c_i
+ * overflows, which needs D elements some 600 decades apart in double, 80 in
+ * float). c and k share one array: c_j takes the value k_j exactly when
  * column j has been used.
+ *
+ * Both passes work on two columns per sweep: in pass 1 one load of h_i
+ * serves f_j and f_{j+1}; in pass 2 c_i is loaded and stored once for the
+ * pair, the second column using the c_i the first has just updated. Same
+ * operations as one column at a time, about a third fewer instructions.
  */
+/* One step of the alpha recursion for column j (pass 1): k_j, d_j', and
+ * alpha_{j-1} -> alpha_j. Returns 0 if d_j is not a finite positive number or
+ * d_j' underflows to 0. */
+static int bierman_step(sc_real_t dj, sc_real_t fj, sc_real_t *alpha, sc_real_t *kj, sc_real_t *dnj)
+{
+    const sc_real_t gj = dj * fj;
+    const sc_real_t an = *alpha + gj * fj;
+    const sc_real_t inv = SC_R(1.0) / an;
+    *kj = gj * inv;
+    *dnj = dj * (*alpha * inv);
+    *alpha = an;
+    return sc_isfinite(dj) && *dnj > SC_R(0.0);
+}
+
 sc_status_t sc_ud_bierman_update(sc_ud_t *ud, sc_real_t *x, const sc_real_t *h,
                                  sc_real_t z, sc_real_t r, sc_real_t gate,
                                  sc_real_t *nu, sc_real_t *s)
@@ -264,7 +301,7 @@ sc_status_t sc_ud_bierman_update(sc_ud_t *ud, sc_real_t *x, const sc_real_t *h,
     sc_real_t alpha, hx = SC_R(0.0), innov, check = SC_R(0.0);
     sc_status_t st = check_factor(ud);
     sc_real_t *col;
-    int n, i, j, bad = 0;
+    int n, i, j, ok = 1, bad = 0;
 
     if (st != SC_OK) {
         return st;
@@ -279,17 +316,16 @@ sc_status_t sc_ud_bierman_update(sc_ud_t *ud, sc_real_t *x, const sc_real_t *h,
         return SC_E_ARG;
     }
     n = ud->n;
-    st = check_d(ud);
-    if (st != SC_OK) {
-        return st;
-    }
 
     /* Pass 1: no store into *ud or x. Column j starts j(j-1)/2 into u.
-     * f is computed two columns at a time (one load of h_i serves both). */
+     * f is computed two columns at a time (one load of h_i serves both),
+     * then the alpha recursion runs over the pair. */
+    alpha = r;
     for (j = 0, col = ud->u; j + 1 < n; col += 2 * j + 1, j += 2) {
         const sc_real_t *c1 = col + j; /* column j + 1 */
         const sc_real_t hj = h[j];
         sc_real_t s0 = hj, s1 = h[j + 1] + c1[j] * hj;
+        SC_UD_UNROLL2
         for (i = 0; i < j; i++) {
             const sc_real_t hi = h[i];
             s0 += col[i] * hi;
@@ -297,35 +333,31 @@ sc_status_t sc_ud_bierman_update(sc_ud_t *ud, sc_real_t *x, const sc_real_t *h,
         }
         f[j] = s0;
         f[j + 1] = s1;
+        ok &= bierman_step(ud->d[j], s0, &alpha, &kc[j], &dn[j]);
+        ok &= bierman_step(ud->d[j + 1], s1, &alpha, &kc[j + 1], &dn[j + 1]);
     }
     if (j < n) {
         f[j] = h[j] + dot(col, h, j);
+        ok &= bierman_step(ud->d[j], f[j], &alpha, &kc[j], &dn[j]);
     }
-    alpha = r;
-    for (j = 0; j < n; j++) {
-        const sc_real_t fj = f[j];
-        if (x != NULL) {
-            hx += h[j] * x[j];
-        }
-        const sc_real_t gj = ud->d[j] * fj;
-        const sc_real_t an = alpha + gj * fj;
-        const sc_real_t inv = SC_R(1.0) / an;
-        kc[j] = gj * inv;
-        dn[j] = ud->d[j] * (alpha * inv);
-        if (!(dn[j] > SC_R(0.0))) {
-            bad = 1; /* underflow: d_j alpha_{j-1} / alpha_j == 0 */
-        }
-        alpha = an;
+    if (x != NULL) {
+        hx = dot(h, x, n);
     }
     innov = z - hx;
     /* alpha is r > 0 plus the terms d_j f_j^2 >= 0: finite iff every f_j
      * (hence every U element met and every h_j) was finite. Then every k_j
      * is finite too (|k_j| <= 1 / |f_j| and <= d_j |f_j| / r). */
+    if (!ok) { /* a d_j' not > 0: a bad D on entry is reported first */
+        st = check_d(ud);
+        if (st != SC_OK) {
+            return st;
+        }
+    }
     if (!sc_isfinite(alpha) || !sc_isfinite(innov)) {
         return SC_E_NAN;
     }
-    if (bad) {
-        return SC_E_NOT_POSDEF;
+    if (!ok) {
+        return SC_E_NOT_POSDEF; /* d_j alpha_{j-1} / alpha_j underflowed to 0 */
     }
     if (nu != NULL) {
         *nu = innov;
@@ -343,6 +375,7 @@ sc_status_t sc_ud_bierman_update(sc_ud_t *ud, sc_real_t *x, const sc_real_t *h,
         sc_real_t *c1 = col + j; /* column j + 1 */
         const sc_real_t f0 = f[j], k0 = kc[j], f1 = f[j + 1], k1 = kc[j + 1];
         sc_real_t u1;
+        SC_UD_UNROLL2
         for (i = 0; i < j; i++) {
             const sc_real_t u0 = col[i] - f0 * kc[i];
             const sc_real_t ci = kc[i] + k0 * u0;
@@ -363,16 +396,16 @@ sc_status_t sc_ud_bierman_update(sc_ud_t *ud, sc_real_t *x, const sc_real_t *h,
             kc[i] += kj * unew;
         }
     }
-    /* K = c; a non-finite K_j means an overflow somewhere in U (see above),
-     * and K_j * innov (or x_j + it) may overflow too: one sum checks both. */
+    /* K = c: a non-finite K_j means an overflow somewhere in U (see above);
+     * x_j + K_j innov may overflow too. v - v is 0 for a finite v and NaN
+     * otherwise (not folded: no -ffast-math), so one sum checks them all. */
     for (j = 0; j < n; j++) {
-        const sc_real_t dxj = kc[j] * innov;
         ud->d[j] = dn[j];
+        check += kc[j] - kc[j];
         if (x != NULL) {
-            x[j] += dxj;
-            check += x[j];
+            x[j] += kc[j] * innov;
+            check += x[j] - x[j];
         }
-        check += kc[j] - kc[j]; /* NaN unless K_j is finite */
     }
     if (!sc_isfinite(check)) {
         bad = 1;
@@ -424,7 +457,7 @@ static sc_status_t mwgs(sc_real_t *w, int rows, int cols, const sc_real_t *dw,
             }
         }
     }
-    for (k = 0; k < SC_UD_ULEN(rows); k++) {
+    for (k = 0; k < SC_UD_NPACKED(rows); k++) {
         if (!sc_isfinite(u[k])) {
             return SC_E_NAN;
         }
@@ -481,7 +514,7 @@ sc_status_t sc_ud_thornton(sc_ud_t *ud, const sc_real_t *phi, int r,
     if (st != SC_OK) {
         return st;
     }
-    for (k = 0; k < SC_UD_ULEN(n); k++) {
+    for (k = 0; k < SC_UD_NPACKED(n); k++) {
         ud->u[k] = ws->u[k];
     }
     for (j = 0; j < n; j++) {
@@ -522,36 +555,41 @@ sc_status_t sc_ud_thornton(sc_ud_t *ud, const sc_real_t *phi, int r,
  * column J of U. For J < m that is A Ua, for J >= m it is C (the unit
  * diagonal of Ub supplies the B(i, J - m) term). Cost m n (n - 1) / 2
  * multiply-adds. The m rows are done three at a time so that each U element
- * is loaded once for three multiply-adds (m = 3 here).
+ * is loaded once for three multiply-adds (m = 3 here). The rows are staged
+ * column-major (top[J*m + i]) so that committing C is a contiguous copy.
  */
-static void top_rows_of_phi_u(const sc_real_t *phi_top, int m, int n,
-                              const sc_real_t *u, sc_real_t *top)
+static sc_real_t top_rows_of_phi_u(const sc_real_t *phi_top, int m, int n,
+                                   const sc_real_t *u, sc_real_t *top)
 {
+    sc_real_t check = SC_R(0.0); /* v - v: 0 for finite v, NaN otherwise */
+    const sc_real_t *col;
     int i = 0, J, k;
     for (; i + 3 <= m; i += 3) {
         const sc_real_t *a0 = phi_top + i * n, *a1 = a0 + n, *a2 = a1 + n;
-        sc_real_t *t0 = top + i * n, *t1 = t0 + n, *t2 = t1 + n;
-        for (J = 0; J < n; J++) {
-            const sc_real_t *col = COL(u, J);
+        for (J = 0, col = u; J < n; col += J, J++) {
             sc_real_t s0 = a0[J], s1 = a1[J], s2 = a2[J];
+            SC_UD_UNROLL2
             for (k = 0; k < J; k++) {
                 const sc_real_t c = col[k];
                 s0 += a0[k] * c;
                 s1 += a1[k] * c;
                 s2 += a2[k] * c;
             }
-            t0[J] = s0;
-            t1[J] = s1;
-            t2[J] = s2;
+            top[J * m + i] = s0;
+            top[J * m + i + 1] = s1;
+            top[J * m + i + 2] = s2;
+            check += (s0 - s0) + (s1 - s1) + (s2 - s2);
         }
     }
     for (; i < m; i++) {
         const sc_real_t *a0 = phi_top + i * n;
-        sc_real_t *t0 = top + i * n;
-        for (J = 0; J < n; J++) {
-            t0[J] = a0[J] + dot(a0, COL(u, J), J);
+        for (J = 0, col = u; J < n; col += J, J++) {
+            const sc_real_t s0 = a0[J] + dot(a0, col, J);
+            top[J * m + i] = s0;
+            check += s0 - s0;
         }
     }
+    return check;
 }
 
 sc_status_t sc_ud_time_update_structured(sc_ud_t *ud, int m, const sc_real_t *phi_top,
@@ -559,6 +597,7 @@ sc_status_t sc_ud_time_update_structured(sc_ud_t *ud, int m, const sc_real_t *ph
                                          sc_ud_struct_ws_t *ws)
 {
     sc_status_t st = check_factor(ud);
+    sc_real_t *col;
     int n, nc, i, j, k;
     if (st != SC_OK) {
         return st;
@@ -579,20 +618,15 @@ sc_status_t sc_ud_time_update_structured(sc_ud_t *ud, int m, const sc_real_t *ph
     }
     nc = m + r;
 
-    top_rows_of_phi_u(phi_top, m, n, ud->u, ws->top);
-    /* C = columns m..n-1 of top must be finite (a non-finite phi_top or U
-     * element shows up in it or in A Ua, which the MWGS checks). */
-    for (i = 0; i < m; i++) {
-        for (j = m; j < n; j++) {
-            if (!sc_isfinite(ws->top[i * n + j])) {
-                return SC_E_NAN;
-            }
-        }
+    /* Every element of the first m rows of Phi U must be finite (a
+     * non-finite phi_top or U element shows up in them). */
+    if (!sc_isfinite(top_rows_of_phi_u(phi_top, m, n, ud->u, ws->top))) {
+        return SC_E_NAN;
     }
     /* W_a = [A Ua | Ga] with weights [Da | q]. */
     for (i = 0; i < m; i++) {
         for (j = 0; j < m; j++) {
-            ws->w[i * nc + j] = ws->top[i * n + j];
+            ws->w[i * nc + j] = ws->top[j * m + i];
         }
         for (k = 0; k < r; k++) {
             ws->w[i * nc + m + k] = Ga[i * r + k];
@@ -610,15 +644,21 @@ sc_status_t sc_ud_time_update_structured(sc_ud_t *ud, int m, const sc_real_t *ph
     }
     /* Commit: Ua', Da', Uab' = C. */
     for (j = 1; j < m; j++) {
-        sc_real_t *col = COL(ud->u, j);
+        col = COL(ud->u, j);
         for (i = 0; i < j; i++) {
             col[i] = ws->ua[SC_UD_IDX(i, j)];
         }
     }
-    for (j = m; j < n; j++) {
-        sc_real_t *col = COL(ud->u, j);
-        for (i = 0; i < m; i++) {
-            col[i] = ws->top[i * n + j];
+    for (j = m, col = COL(ud->u, m); j < n; col += j, j++) {
+        const sc_real_t *t = ws->top + j * m;
+        if (m == 3) { /* the attitude rows: the case this filter lives in */
+            col[0] = t[0];
+            col[1] = t[1];
+            col[2] = t[2];
+        } else {
+            for (i = 0; i < m; i++) {
+                col[i] = t[i];
+            }
         }
     }
     for (j = 0; j < m; j++) {
@@ -776,4 +816,5 @@ sc_status_t sc_ud_reset_leading(sc_ud_t *ud, int k, const sc_real_t *var)
     }
     return SC_OK;
 }
+
 

@@ -6,9 +6,20 @@
  * test can compare an optimised or factorised sc_real_t routine against it:
  *   - covariance propagation P' = Phi P Phi^T + G diag(q) G^T,
  *   - the Joseph-form scalar measurement update,
- *   - Cholesky, a symmetric eigen-solver (cyclic Jacobi), condition numbers,
+ *   - Cholesky, dense U-D factorisation, a symmetric eigen-solver (cyclic
+ *     Jacobi), condition numbers,
  *   - random SPD matrices with a chosen condition number,
+ *   - double-double dot products / quadratic forms for quantities that
+ *     plain double loses to cancellation,
  *   - a small deterministic PRNG (splitmix64; same numbers on every host).
+ *
+ * Accuracy of the reference itself: a dense update in double has an
+ * absolute error of a few eps ||P_prior||. Compare posteriors relative to
+ * ||P_prior|| (not to a nearly singular ||P_post||), and evaluate a variance
+ * along a direction the filter has pinned (h P h^T << ||P||) with
+ * ref_quad_form or from factors, never with a plain double sum: in
+ * test_ud.c's stress case the double Joseph reference is off by ~1e-4
+ * relative along such directions, while a double U-D filter is right to 1e-15.
  *
  * Conventions: every matrix is a flat row-major double array, A[i*cols + j];
  * dimensions are passed explicitly (int, >= 1); outputs may NOT alias inputs
