@@ -91,6 +91,36 @@ static void test_noisy_nav_errors_consistent_with_sigmas(void **state)
     assert_true(worst < 4.0);
 }
 
+/* MEMS grade (10 mg, 3000 ppm, 50 deg/h errors): second-order effects of
+ * the large errors are not yet all handled (docs/MODEL-NOTES.md, "Open");
+ * this records where it stands and fails if it gets worse. Measured:
+ * RMS error/sigma 2.6 / 1.1 / 1.7 over seeds 1-3, worst 8.7 sigma. The
+ * target is the nav grade's 0.6..1.5 with none beyond 4. */
+static void test_noisy_mems_consistency_does_not_regress(void **state)
+{
+    double ss = 0.0, worst = 0.0;
+    int n = 0, k, i;
+    (void)state;
+    for (k = 1; k <= 3; k++) {
+        sc_sim_config_t s;
+        sc_config_t c;
+        setup_run(SC_GRADE_MEMS, 0, (uint64_t)k, &s, &c);
+        assert_int_equal(run_sim(&s, &c, &g_out), 0);
+        for (i = 0; i < SC_N_PARAMS; i++) {
+            const double r = g_out.err[i] / g_out.sigma[i];
+            ss += r * r;
+            n++;
+            if (fabs(r) > worst) {
+                worst = fabs(r);
+            }
+        }
+    }
+    printf("    noisy mems, 3 seeds: RMS error/sigma %.2f, max %.2f (target 0.6..1.5, < 4: not met)\n",
+           sqrt(ss / n), worst);
+    assert_true(sqrt(ss / n) < 2.5);
+    assert_true(worst < 10.0);
+}
+
 /* Checkpoint mid-run, restore into wiped memory, continue: the result is
  * the uninterrupted run's, bit for bit. */
 static void test_checkpoint_resume_is_bit_exact(void **state)
@@ -322,6 +352,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_noise_free_nav_errors_within_sigma),
         cmocka_unit_test(test_noisy_nav_errors_consistent_with_sigmas),
+        cmocka_unit_test(test_noisy_mems_consistency_does_not_regress),
         cmocka_unit_test(test_checkpoint_resume_is_bit_exact),
         cmocka_unit_test(test_checkpoint_corrupted_or_truncated_is_refused),
         cmocka_unit_test(test_bad_samples_rejected_and_counted),

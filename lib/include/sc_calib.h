@@ -108,6 +108,7 @@ typedef struct {
     uint32_t late_cycles;       /* intervals stretched because sc_step was late */
     uint32_t meas_used;         /* scalar measurements used */
     uint32_t meas_rejected;     /* scalar measurements rejected by the gate */
+    uint32_t meas_deferred;     /* |f| - g components left out while second order (see sc_step) */
     uint32_t numeric_errors;    /* filter operations refused (health) */
     uint32_t temp_substituted;  /* cycles where a temperature channel was substituted */
     uint32_t no_temperature;    /* cycles run without any valid temperature */

@@ -557,7 +557,7 @@ sc_status_t sc_step(sc_calib_t *c)
     sc_model_rows_t *o;
     sc_real_t xa[3];
     sc_status_t st;
-    int i, k;
+    int i, k, nmeas;
     if (c == NULL) {
         return SC_E_ARG;
     }
@@ -608,7 +608,29 @@ sc_status_t sc_step(sc_calib_t *c)
             return st;
         }
     }
-    for (i = 0; i < 3; i++) {
+    /* The third component, |f| - g, has a second-order term |df_perp|^2 / 2g
+     * in the accelerometer error across gravity. While the tilt is known
+     * only together with the horizontal accelerometer errors (at rest, or
+     * about the table axis during a cycle), that error is as uncertain as
+     * g times the tilt, and the term reaches 0.1 mg for the MEMS grade: a
+     * bias shared by every measurement, which no noise inflation can
+     * represent. So the component is deferred while its expected size,
+     * g tr(P_tilt) / 2, exceeds 0.3 of the noise; the same information
+     * comes back whenever the axes are vertical again. */
+    {
+        sc_real_t Pt[4];
+        const sc_real_t k2 = SC_R(0.5) * c->cfg.gravity * MRAD * MRAD
+                             / sc_state_info(SC_X_ACC_BIAS)->si_per_unit;
+        nmeas = 3;
+        if (sc_ud_cov_leading(&c->ud, 2, Pt) == SC_OK) {
+            const sc_real_t e2 = k2 * (c->x[0] * c->x[0] + c->x[1] * c->x[1] + Pt[0] + Pt[3]);
+            if (e2 * e2 > SC_R(0.09) * o->r_mg2) {
+                nmeas = 2;
+                c->cnt.meas_deferred++;
+            }
+        }
+    }
+    for (i = 0; i < nmeas; i++) {
         st = sc_ud_bierman_update(&c->ud, c->x, &o->H[i * NS], o->z[i],
                                   o->r_mg2, c->cfg.gate_chi2, NULL, NULL);
         if (st == SC_OK) {

@@ -818,3 +818,28 @@ sc_status_t sc_ud_reset_leading(sc_ud_t *ud, int k, const sc_real_t *var)
 }
 
 
+
+sc_status_t sc_ud_cov_leading(const sc_ud_t *ud, int k, sc_real_t *P)
+{
+    int i, j, m;
+    if (ud == NULL || P == NULL) {
+        return SC_E_ARG;
+    }
+    if (ud->n < 1 || ud->n > SC_UD_NMAX || k < 1 || k > ud->n) {
+        return SC_E_DIM;
+    }
+    /* P(i, j) = sum_{m >= max(i, j)} U(i, m) U(j, m) D(m), U(i, i) = 1 */
+    for (i = 0; i < k; i++) {
+        for (j = i; j < k; j++) {
+            sc_real_t s = SC_R(0.0);
+            for (m = j; m < ud->n; m++) {
+                const sc_real_t ui = m == i ? SC_R(1.0) : ud->u[SC_UD_IDX(i, m)];
+                const sc_real_t uj = m == j ? SC_R(1.0) : ud->u[SC_UD_IDX(j, m)];
+                s += ui * uj * ud->d[m];
+            }
+            P[i * k + j] = s;
+            P[j * k + i] = s;
+        }
+    }
+    return SC_OK;
+}
