@@ -34,6 +34,12 @@ int main(int argc, char **argv)
             return 2;
         }
     }
+#if SC_WITH_LEVER
+    s.with_lever = 1;
+#endif
+#if SC_WITH_GSENS
+    s.with_gsens = 1;
+#endif
     sc_config_default(&c, s.grade);
     if (run_sim(&s, &c, o) != 0) {
         fprintf(stderr, "run failed\n");

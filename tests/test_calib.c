@@ -121,6 +121,32 @@ static void test_noisy_mems_consistency_does_not_regress(void **state)
     assert_true(worst < 10.0);
 }
 
+#if SC_WITH_LEVER
+/* Optional groups: the unit sits off the rotation centre (lever arm drawn
+ * with 0.5 m sigma) and has g-sensitive gyro drift; both are estimated. */
+static void test_lever_arm_and_gsens_estimated_within_4_sigma(void **state)
+{
+    sc_sim_config_t s;
+    sc_config_t c;
+    int i;
+    (void)state;
+    setup_run(SC_GRADE_NAV, 0, 3, &s, &c);
+    s.with_lever = 1;
+    s.with_gsens = SC_WITH_GSENS;
+    assert_int_equal(run_sim(&s, &c, &g_out), 0);
+    for (i = 0; i < 3; i++) {
+        const int k = SC_X_LEVER + i - SC_N_NAV;
+        printf("    %s: truth %.1f mm, error %.3f mm, sigma %.3f mm\n",
+               sc_state_info(SC_X_LEVER + i)->name, g_out.truth[k] * 1e3, g_out.err[k] * 1e3,
+               g_out.sigma[k] * 1e3);
+        assert_true(g_out.sigma[k] < 2e-3);
+    }
+    for (i = 0; i < SC_N_PARAMS; i++) {
+        assert_true(fabs(g_out.err[i] / g_out.sigma[i]) < 4.0);
+    }
+}
+#endif
+
 /* Checkpoint mid-run, restore into wiped memory, continue: the result is
  * the uninterrupted run's, bit for bit. */
 static void test_checkpoint_resume_is_bit_exact(void **state)
@@ -312,6 +338,9 @@ static void test_float_and_double_agree_with_golden(void **state)
     double v, sg, worst_v = 0.0, worst_s = 0.0;
     int i, n = 0;
     (void)state;
+    if (SC_N_STATES != 41) {
+        skip(); /* the golden is of the default configuration */
+    }
     setup_run(SC_GRADE_NAV, 0, 5, &s, &c);
     assert_int_equal(run_sim(&s, &c, &g_out), 0);
     if (getenv("SC_WRITE_GOLDEN") != NULL) {
@@ -353,6 +382,9 @@ int main(void)
         cmocka_unit_test(test_noise_free_nav_errors_within_sigma),
         cmocka_unit_test(test_noisy_nav_errors_consistent_with_sigmas),
         cmocka_unit_test(test_noisy_mems_consistency_does_not_regress),
+#if SC_WITH_LEVER
+        cmocka_unit_test(test_lever_arm_and_gsens_estimated_within_4_sigma),
+#endif
         cmocka_unit_test(test_checkpoint_resume_is_bit_exact),
         cmocka_unit_test(test_checkpoint_corrupted_or_truncated_is_refused),
         cmocka_unit_test(test_bad_samples_rejected_and_counted),

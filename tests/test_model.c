@@ -116,11 +116,28 @@ static void raw_sample(int k, double dth[3], double dv[3])
             f[i] += wt * fb[i] * DT / 48.0;
         }
     }
+#if SC_WITH_LEVER
+    {
+        /* constant rate: only the centripetal term w x (w x r) */
+        double r[3], a1[3], a2[3];
+        for (i = 0; i < 3; i++) {
+            r[i] = p_true[SC_X_LEVER + i] * si(SC_X_LEVER + i);
+        }
+        a1[0] = w[1] * r[2] - w[2] * r[1]; a1[1] = w[2] * r[0] - w[0] * r[2]; a1[2] = w[0] * r[1] - w[1] * r[0];
+        a2[0] = w[1] * a1[2] - w[2] * a1[1]; a2[1] = w[2] * a1[0] - w[0] * a1[2]; a2[2] = w[0] * a1[1] - w[1] * a1[0];
+        for (i = 0; i < 3; i++) {
+            f[i] += a2[i] * DT;
+        }
+    }
+#endif
     for (i = 0; i < 3; i++) {
         double a = 0, b = 0;
         for (j = 0; j < 3; j++) {
             a += ((i == j) + Ag[3 * i + j]) * w[j] * DT;
             b += ((i == j) + Aa[3 * i + j]) * f[j];
+#if SC_WITH_GSENS
+            a += p_true[SC_X_GYRO_GSENS + 3 * i + j] * si(SC_X_GYRO_GSENS + 3 * i + j) * f[j];
+#endif
         }
         dth[i] = a + bg[i] * DT;
         dv[i] = b + ba[i] * DT;
@@ -140,6 +157,7 @@ static void run(const double *p_hat, const double u_hat[3], const double x0[3], 
     sc_real_t pr[NS];
     sc_comp_t comp;
     sc_model_acc_t acc;
+    sc_real_t w_prev[3];
     sc_model_env_t env;
     double dvref[3] = {0, 0, 0}, f[3], fn, C[9], Ct[9];
     const double x0r[3] = {x0[0] * 1e-3, x0[1] * 1e-3, x0[2] * 1e-3};
@@ -150,6 +168,21 @@ static void run(const double *p_hat, const double u_hat[3], const double x0[3], 
     }
     assert_int_equal(sc_model_comp(pr, &temps, &comp), SC_OK);
     sc_model_acc_reset(&acc);
+    {
+        /* the previous sample (same motion) under the same compensation */
+        double dth[3], dv[3];
+        sc_real_t rth[3];
+        raw_sample(0, dth, dv);
+        for (i = 0; i < 3; i++) {
+            rth[i] = (sc_real_t)dth[i];
+        }
+        sc_model_comp_rate(&comp, rth, (sc_real_t)DT, w_prev);
+#if SC_WITH_LEVER
+        for (i = 0; i < 3; i++) {
+            acc.w_prev[i] = w_prev[i];
+        }
+#endif
+    }
     for (k = 0; k < NSAMP; k++) {
         double dth[3], dv[3], th_c[3], v_c[3], Cm[9];
         sc_real_t rth[3], rv[3], cth[3], cv[3], Cr[9], thr[3], vr[3];
@@ -159,7 +192,7 @@ static void run(const double *p_hat, const double u_hat[3], const double x0[3], 
             rth[i] = (sc_real_t)dth[i];
             rv[i] = (sc_real_t)dv[i];
         }
-        sc_model_correction(&comp, rth, rv, (sc_real_t)DT, cth, cv);
+        sc_model_correction(&comp, rth, rv, (sc_real_t)DT, w_prev, cth, cv);
         for (i = 0; i < 3; i++) {
             th_c[i] = dth[i] + (double)cth[i];
             v_c[i] = dv[i] + (double)cv[i];
@@ -237,6 +270,14 @@ static void setup_experiment(void)
     /* a unit with errors of a few a priori sigmas (nav), warm, heating */
     for (i = 0; i < NS; i++) {
         p_true[i] = i < SC_N_NAV ? 0.0 : (double)sc_state_info(i)->sigma0[SC_GRADE_NAV] * sin(1.7 * i + 0.3) * 2.0;
+#if SC_WITH_LEVER
+        /* at the centre: the lever effect's dependence on the gyro errors
+         * (neglected by the model, 2 |w| |r| per unit rate error) stays out;
+         * the lever columns do not depend on the lever itself */
+        if (i >= SC_X_LEVER && i < SC_X_LEVER + 3) {
+            p_true[i] = 0.0;
+        }
+#endif
     }
     for (i = 0; i < 3; i++) {
         temps.dT_a[i] = (sc_real_t)(8.0 + i);
@@ -287,7 +328,9 @@ static void test_F_and_H_match_finite_differences(void **state)
         run(p_hat, uh, x0, &per);
         nb = col_norm(ref.rows.phi_top, NS, k, 3);
         nh = col_norm(ref.rows.H, NS, k, 3);
-        tol_b = REL_TOL * nb + 1e-9;
+        /* a column the model says is zero may have a second-order trace: the
+         * g-sensitivity estimate times an accelerometer error, ~1 nrad per mg */
+        tol_b = REL_TOL * nb + (nb == 0.0 ? 5e-6 : 1e-9);
         tol_h = 0.0; /* per row below */
         nh = nh > 0 ? nh : 1.0;
         for (r = 0; r < 3; r++) {

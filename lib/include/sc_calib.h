@@ -147,6 +147,7 @@ typedef struct {
     sc_real_t u_hat[3];             /* the filter's Earth rate, computed frame, rad/s */
     sc_real_t u_sd[3];              /* the Earth rate the integrator removes itself */
     sc_real_t C_prev[9];            /* C' of the previous sample */
+    sc_real_t w_prev[3];            /* previous raw rate (lever-arm compensation) */
     sc_ud_struct_ws_t ws;
     sc_model_rows_t rows;
     /* intake */

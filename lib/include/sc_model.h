@@ -9,7 +9,10 @@
  * The error state is dp = p_true - p_estimate; after compensation with the
  * estimates the residual sensor errors are, to first order,
  *     dw = Mg [ (dTheta + diag(ds_g dT_g)) w + db_g + db_g,tc dT_g + db_g,tdot dTdot_g + dGs f ]
- *     df = Ma [ (dGamma + diag(ds_a dT_a)) f + db_a + db_a,tc dT_a ] + lever terms
+ *     df = Ma [ (dGamma + diag(ds_a dT_a)) f + db_a + db_a,tc dT_a ] + (w' x + [w x]^2) dr
+ * (the last term with the lever-arm group: the accelerometers sit at r from
+ * the rotation centre, instrument axes, w the rate relative to the Earth;
+ * the estimate's own lever effect is removed from the increments)
  * with Mg = (I + Theta^ + diag(s_g^ dT_g))^-1, Ma likewise (the estimates'
  * own scale), so the Jacobians stay exact for the large MEMS errors too.
  * Error dynamics in the computed frame (derivation: docs/MODEL-NOTES.md):
@@ -57,11 +60,22 @@ sc_status_t sc_model_comp(const sc_real_t p[SC_N_STATES], const sc_model_temps_t
 
 /* Corrections to add to raw increments (dtheta_raw = counts * LSB, rad;
  * dv_raw, m/s) over dt_s seconds so that raw + corr is the compensated
- * increment. dw_prev is the previous compensated rate increment (lever arm
- * only, may be NULL). */
+ * increment. w_prev (lever-arm group only, else ignored; may be NULL) is
+ * the previous sample's compensated rate, rad/s: read, then set to this
+ * sample's. The
+ * lever effect of sample s is (w_s - w_{s-1}) x r + w_s x (w_s x r) dt,
+ * the same discrete form as the sums of sc_model_acc_sample. */
 void sc_model_correction(const sc_comp_t *c, const sc_real_t dtheta_raw[3],
-                         const sc_real_t dv_raw[3], sc_real_t dt_s,
+                         const sc_real_t dv_raw[3], sc_real_t dt_s, sc_real_t w_prev[3],
                          sc_real_t corr_dtheta[3], sc_real_t corr_dv[3]);
+
+/* Compensated rate (rad/s) of a raw increment over dt_s, without the
+ * g-sensitivity: what the lever-arm terms use. When the compensation
+ * changes (at an interval boundary) the caller re-derives w_prev of
+ * sc_model_correction from the previous raw sample with it, so that a new
+ * estimate does not look like an angular acceleration. */
+void sc_model_comp_rate(const sc_comp_t *c, const sc_real_t dtheta_raw[3], sc_real_t dt_s,
+                        sc_real_t w[3]);
 
 /* Per-interval sums. */
 typedef struct {
@@ -76,12 +90,12 @@ typedef struct {
 #endif
 #if SC_WITH_LEVER
     sc_real_t L[9];       /* sum C' ([dw x] + [w x]^2 dt)  (dw: rate change) */
-    sc_real_t w_prev[3];  /* previous compensated rate, rad/s */
-    int has_prev;
+    sc_real_t w_prev[3];  /* previous sample's rate, rad/s (kept across intervals) */
 #endif
     int32_t n;            /* samples in the interval */
 } sc_model_acc_t;
 
+/* Clears the sums of a new interval (the lever group's previous rate is kept). */
 void sc_model_acc_reset(sc_model_acc_t *a);
 
 /* Adds one sample: C' at the sample's midpoint, compensated increments,

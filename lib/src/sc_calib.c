@@ -189,6 +189,20 @@ static sc_status_t start_interval(sc_calib_t *c, int64_t t_us)
         c->cnt.numeric_errors++;
         return st;
     }
+#if SC_WITH_LEVER
+    {
+        /* the previous sample's rate under the new compensation */
+        sc_real_t raw[3];
+        int i;
+        for (i = 0; i < 3; i++) {
+            raw[i] = (sc_real_t)c->last_dth[i] * c->cfg.dtheta_lsb;
+        }
+        sc_model_comp_rate(&c->comp, raw, (sc_real_t)c->nominal_dt_us * SC_R(1e-6), c->w_prev);
+        for (i = 0; i < 3; i++) {
+            c->acc.w_prev[i] = c->w_prev[i];
+        }
+    }
+#endif
     sc_model_acc_reset(&c->acc);
     c->interval_start_us = t_us;
     return SC_OK;
@@ -315,7 +329,7 @@ static sc_status_t integrate(sc_calib_t *c, const int32_t dth[3], const int32_t 
         raw_v[i] = (sc_real_t)dv[i] * c->cfg.dv_lsb;
         du[i] = c->u_hat[i] - c->u_sd[i];
     }
-    sc_model_correction(&c->comp, raw_th, raw_v, dt, cth, cv);
+    sc_model_correction(&c->comp, raw_th, raw_v, dt, c->w_prev, cth, cv);
     /* The integrator removes u_sd; the filter's Earth rate is u_hat: the
      * difference enters as a body rate -C'^T du, C' predicted to this
      * sample's middle as C_prev (I + [dtheta x]). */
@@ -731,7 +745,7 @@ sc_status_t sc_compensate(const sc_coeffs_t *k, const sc_real_t dtheta_lsb,
     if (st != SC_OK) {
         return st;
     }
-    sc_model_correction(&comp, rth, rv, dt_s, cth, cv);
+    sc_model_correction(&comp, rth, rv, dt_s, NULL, cth, cv);
     for (i = 0; i < 3; i++) {
         dtheta_out[i] = rth[i] + cth[i];
         dv_out[i] = rv[i] + cv[i];

@@ -7,9 +7,6 @@
 #include "sc_model.h"
 #include "sc_math.h"
 
-#if SC_WITH_LEVER
-#error "SC_WITH_LEVER: the lever-arm group is not implemented yet"
-#endif
 
 #define NS SC_N_STATES
 
@@ -100,6 +97,11 @@ sc_status_t sc_model_comp(const sc_real_t p[SC_N_STATES], const sc_model_temps_t
         out->Gs[i] = p[SC_X_GYRO_GSENS + i] * si(SC_X_GYRO_GSENS + i);
     }
 #endif
+#if SC_WITH_LEVER
+    for (i = 0; i < 3; i++) {
+        out->lever[i] = p[SC_X_LEVER + i] * si(SC_X_LEVER + i);
+    }
+#endif
     for (i = 0; i < 3; i++) {
         if (!sc_isfinite(out->bg[i]) || !sc_isfinite(out->ba[i])) {
             return SC_E_NAN;
@@ -108,13 +110,44 @@ sc_status_t sc_model_comp(const sc_real_t p[SC_N_STATES], const sc_model_temps_t
     return SC_OK;
 }
 
+#if SC_WITH_LEVER
+/* out = ([dw x] + [w x]^2 dt) r: the lever effect of one sample */
+static void lever_effect(const sc_real_t w[3], const sc_real_t dw[3], sc_real_t dt,
+                         const sc_real_t r[3], sc_real_t out[3])
+{
+    sc_real_t a[3], b[3];
+    int i;
+    sc_vec3_cross(w, r, a);
+    sc_vec3_cross(w, a, b);
+    sc_vec3_cross(dw, r, a);
+    for (i = 0; i < 3; i++) {
+        out[i] = a[i] + b[i] * dt;
+    }
+}
+#endif
+
+void sc_model_comp_rate(const sc_comp_t *c, const sc_real_t dtheta_raw[3], sc_real_t dt_s,
+                        sc_real_t w[3])
+{
+    sc_real_t e[3], m[3], b[3];
+    int i;
+    for (i = 0; i < 3; i++) {
+        b[i] = c->bg[i] * dt_s;
+    }
+    sc_mat3_mul_vec(c->Eg, dtheta_raw, e);
+    sc_mat3_mul_vec(c->Mg, b, m);
+    for (i = 0; i < 3; i++) {
+        w[i] = (dtheta_raw[i] + e[i] - m[i]) / dt_s;
+    }
+}
+
 void sc_model_correction(const sc_comp_t *c, const sc_real_t dtheta_raw[3],
-                         const sc_real_t dv_raw[3], sc_real_t dt_s,
+                         const sc_real_t dv_raw[3], sc_real_t dt_s, sc_real_t w_prev[3],
                          sc_real_t corr_dtheta[3], sc_real_t corr_dv[3])
 {
     sc_real_t e[3], m[3], b[3];
     int i;
-    /* dv^ = Ma (dv' - ba dt) = dv' + Ea dv' - Ma ba dt */
+    /* dv^ = Ma (dv' - ba dt) = dv' + Ea dv' - Ma ba dt (lever effect below) */
     for (i = 0; i < 3; i++) {
         b[i] = c->ba[i] * dt_s;
     }
@@ -144,11 +177,43 @@ void sc_model_correction(const sc_comp_t *c, const sc_real_t dtheta_raw[3],
     for (i = 0; i < 3; i++) {
         corr_dtheta[i] = e[i] - m[i];
     }
+#if SC_WITH_LEVER
+    /* the estimated lever effect, with the compensated rate (g-sensitivity
+     * aside), in the same discrete form as the sums of sc_model_acc_sample.
+     * Neglected: the effect's own dependence on the gyro errors through the
+     * rate, 2 |w| |r| per unit rate error (34 ng per deg/h at 1 m, 10 deg/s). */
+    if (w_prev != NULL) {
+        sc_real_t w[3], dw[3], le[3];
+        sc_model_comp_rate(c, dtheta_raw, dt_s, w);
+        for (i = 0; i < 3; i++) {
+            dw[i] = w[i] - w_prev[i];
+            w_prev[i] = w[i];
+        }
+        lever_effect(w, dw, dt_s, c->lever, le);
+        for (i = 0; i < 3; i++) {
+            corr_dv[i] -= le[i];
+        }
+    }
+#else
+    (void)w_prev;
+#endif
 }
 
 void sc_model_acc_reset(sc_model_acc_t *a)
 {
+#if SC_WITH_LEVER
+    sc_real_t w[3];
+    int i;
+    for (i = 0; i < 3; i++) {
+        w[i] = a->w_prev[i];
+    }
     memset(a, 0, sizeof *a);
+    for (i = 0; i < 3; i++) {
+        a->w_prev[i] = w[i];
+    }
+#else
+    memset(a, 0, sizeof *a);
+#endif
 }
 
 void sc_model_acc_sample(sc_model_acc_t *a, const sc_real_t C[9],
@@ -177,6 +242,28 @@ void sc_model_acc_sample(sc_model_acc_t *a, const sc_real_t C[9],
             }
         }
     }
+#if SC_WITH_LEVER
+    {
+        /* L += C' ([dw x] + [w x]^2 dt), column by column: C' applied to
+         * the lever effect of each unit lever e_j */
+        sc_real_t w[3], dw[3], e[3], le[3], ce[3];
+        int jj;
+        for (r = 0; r < 3; r++) {
+            w[r] = dtheta[r] / dt_s;
+            dw[r] = w[r] - a->w_prev[r];
+            a->w_prev[r] = w[r];
+        }
+        for (jj = 0; jj < 3; jj++) {
+            e[0] = e[1] = e[2] = SC_R(0.0);
+            e[jj] = SC_R(1.0);
+            lever_effect(w, dw, dt_s, e, le);
+            sc_mat3_mul_vec(C, le, ce);
+            for (r = 0; r < 3; r++) {
+                a->L[3 * r + jj] += ce[r];
+            }
+        }
+    }
+#endif
     a->T += dt_s;
     a->n++;
 }
@@ -330,6 +417,14 @@ sc_status_t sc_model_build(const sc_model_acc_t *a, const sc_comp_t *c,
         }
     }
 
+#if SC_WITH_LEVER
+    for (i = 0; i < 3; i++) {
+        for (r = 0; r < 3; r++) {
+            o->H[r * NS + SC_X_LEVER + i] = a->L[3 * r + i] / T * si(SC_X_LEVER + i) / mg;
+        }
+    }
+#endif
+
     /* Measurement. The horizontal components carry the attitude. The third
      * is the magnitude of the mean specific force, not its vertical
      * component: in a pure rotation |C' f^| = |f_ref + C df| whatever the
@@ -354,8 +449,11 @@ sc_status_t sc_model_build(const sc_model_acc_t *a, const sc_comp_t *c,
         o->z[1] = f[1] / mg;
         o->z[2] = (fn - env->gravity) / mg;
         for (i = 0; i < NS; i++) {
-            const int acc = (i >= SC_X_ACC_BIAS && i < SC_X_GYRO_BIAS)
-                            || (i >= SC_X_ACC_BIAS_TC && i < SC_X_GYRO_BIAS_TC);
+            int acc = (i >= SC_X_ACC_BIAS && i < SC_X_GYRO_BIAS)
+                      || (i >= SC_X_ACC_BIAS_TC && i < SC_X_GYRO_BIAS_TC);
+#if SC_WITH_LEVER
+            acc = acc || (i >= SC_X_LEVER && i < SC_X_LEVER + 3);
+#endif
             o->H[2 * NS + i] = acc ? up[0] * o->H[i] + up[1] * o->H[NS + i] + up[2] * o->H[2 * NS + i]
                                    : SC_R(0.0);
         }

@@ -76,13 +76,20 @@ static inline sc_status_t e2e_config(const e2e_header_t *h, sc_config_t *c)
     return SC_OK;
 }
 
+/* A measuring wrapper around each library call (the target defines it to
+ * count instructions and stack; the host does not). kind: E2E_CALL_*. */
+#ifndef E2E_CALL
+#define E2E_CALL(kind, c, stmt) stmt
+#endif
+enum { E2E_CALL_IMU = 0, E2E_CALL_STEP = 1, E2E_CALL_TEMP = 2 };
+
 /* One record into the calibration, and the filter cycle when one is due
  * (the firmware's scheduler in its simplest form). */
 static inline void e2e_feed(sc_calib_t *c, const e2e_rec_t *r, e2e_tally_t *t)
 {
     sc_status_t st;
     if (r->type == E2E_IMU) {
-        st = sc_push_imu(c, r->utime, r->seq, r->a, r->b, r->status);
+        E2E_CALL(E2E_CALL_IMU, c, st = sc_push_imu(c, r->utime, r->seq, r->a, r->b, r->status));
         if (st == SC_OK) {
             t->imu_ok++;
         } else if (st == SC_E_REJECTED) {
@@ -92,14 +99,15 @@ static inline void e2e_feed(sc_calib_t *c, const e2e_rec_t *r, e2e_tally_t *t)
         }
         if (sc_pending(c)) {
             t->steps++;
-            if (sc_step(c) != SC_OK) {
+            E2E_CALL(E2E_CALL_STEP, c, st = sc_step(c));
+            if (st != SC_OK) {
                 t->step_errors++;
             }
         }
     } else {
         const int16_t tc[6] = {(int16_t)r->a[0], (int16_t)r->a[1], (int16_t)r->a[2],
                                (int16_t)r->b[0], (int16_t)r->b[1], (int16_t)r->b[2]};
-        st = sc_push_temperature(c, r->utime, tc, r->status);
+        E2E_CALL(E2E_CALL_TEMP, c, st = sc_push_temperature(c, r->utime, tc, r->status));
         if (st == SC_OK) {
             t->temp_ok++;
         } else if (st == SC_E_REJECTED) {

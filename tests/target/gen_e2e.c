@@ -12,8 +12,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include "e2e_format.h"
-#include "sc_sim.h"
+#include "e2e_plan.h"
 #include "run_sim.h"
 
 #if SC_REAL_DOUBLE
@@ -26,7 +25,6 @@ static sc_calib_t cal;
 int main(int argc, char **argv)
 {
     sc_sim_config_t s;
-    sc_sim_plan_opts_t o;
     sc_sim_event_t ev;
     e2e_header_t h;
     e2e_ref_t ref;
@@ -38,32 +36,12 @@ int main(int argc, char **argv)
         fprintf(stderr, "usage: %s STREAM_FILE REF_FILE [SEED]\n", argv[0]);
         return 2;
     }
-    sc_sim_config_default(&s);
-    s.seed = argc > 3 ? strtoull(argv[3], NULL, 10) : 1;
-    s.grade = SC_GRADE_NAV;
-    sc_sim_plan_opts_default(&o);
-    o.t_initial = 15.0;
-    o.t_pause = 3.0;
-    o.t_rotate = 20.0;
-    o.t_remount = 10.0;
-    if (sc_sim_plan_three_cycles(&s, &o) != SC_OK || sc_sim_init(&sim, &s) != SC_OK) {
+    if (e2e_sim_config(&s, argc > 3 ? strtoull(argv[3], NULL, 10) : 1) != SC_OK
+        || sc_sim_init(&sim, &s) != SC_OK) {
         fprintf(stderr, "%s: simulator setup failed\n", argv[0]);
         return 1;
     }
-    memset(&h, 0, sizeof h);
-    h.magic = E2E_MAGIC;
-    h.version = E2E_VERSION;
-    h.rec_size = (uint32_t)sizeof(e2e_rec_t);
-    h.grade = (uint32_t)s.grade;
-    h.seed = (uint32_t)s.seed;
-    h.sample_rate_hz = (float)s.sample_rate;
-    h.dtheta_lsb = (float)s.dtheta_lsb;
-    h.dtheta_lsb_lo = (float)(s.dtheta_lsb - (double)h.dtheta_lsb);
-    h.dv_lsb = (float)s.dv_lsb;
-    h.temp_lsb_c = (float)s.temp_lsb;
-    h.latitude_rad = (float)s.latitude;
-    h.gravity = (float)s.gravity;
-    h.t_ref_c = (float)s.t_ref;
+    e2e_header_from_sim(&s, &h);
     if (e2e_config(&h, &cc) != SC_OK || sc_init(&cal, &cc) != SC_OK) {
         fprintf(stderr, "%s: sc_init failed\n", argv[0]);
         return 1;
@@ -78,27 +56,12 @@ int main(int argc, char **argv)
     fwrite(&h, sizeof h, 1, fs); /* rewritten with the counts at the end */
     while ((rc = sc_sim_next(&sim, &ev)) == 1) {
         e2e_rec_t r;
-        if (ev.unit != 0) {
+        if (!e2e_rec_from_event(&ev, &r)) {
             continue;
         }
-        memset(&r, 0, sizeof r);
-        if (ev.type == SC_SIM_EV_IMU) {
-            r.type = E2E_IMU;
-            r.seq = ev.imu.seq;
-            r.utime = ev.imu.utime;
-            memcpy(r.a, ev.imu.dtheta, sizeof r.a);
-            memcpy(r.b, ev.imu.dv, sizeof r.b);
-            r.status = (uint32_t)ev.imu.status;
+        if (r.type == E2E_IMU) {
             h.n_imu++;
         } else {
-            r.type = E2E_TEMP;
-            r.seq = ev.temp.seq;
-            r.utime = ev.temp.utime;
-            for (i = 0; i < 3; i++) {
-                r.a[i] = ev.temp.accel[i];
-                r.b[i] = ev.temp.gyro[i];
-            }
-            r.status = (uint32_t)ev.temp.status;
             h.n_temp++;
         }
         e2e_feed(&cal, &r, &ref.tally);

@@ -1,0 +1,128 @@
+/* test_host_live.c - live LCM: sc_gen and host_sim as separate processes
+ * over UDP multicast, inside private network namespaces (unshare -n), so
+ * that it works on any machine and disturbs nothing: one namespace over
+ * loopback (ttl=0), and two namespaces joined by a veth pair (ttl=1) as a
+ * turntable PC and a calibration PC. Where namespaces are unavailable
+ * (not root, no unshare) the tests are skipped with a message. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <cmocka.h>
+#include <stdio.h>
+#include <string.h>
+#include "ht_util.h"
+
+#define GEN_ARGS "--seed 3 --duration 300 --utime0 0"
+#define SPEED "100"
+
+static int namespaces_available(void)
+{
+    static int known = -1;
+    if (known < 0) {
+        known = ht_sh("unshare -n true 2>/dev/null && command -v ip >/dev/null && "
+                      "command -v nsenter >/dev/null") == 0;
+        if (!known) {
+            printf("    SKIPPED: private network namespaces are unavailable here (needs root, "
+                   "unshare, ip and nsenter)\n");
+        }
+    }
+    return known;
+}
+
+/* The same experiment from a log file: what live must reproduce. */
+static void reference(ht_result_t *ref)
+{
+    static int done;
+    if (!done) {
+        assert_int_equal(ht_sh("%s --log %s " GEN_ARGS " --quiet", HT_GEN, ht_path("ref.lcmlog")), 0);
+        assert_int_equal(ht_sh("%s --log %s --out %s --quiet 2>/dev/null", HT_HOST_SIM,
+                               ht_path("ref.lcmlog"), ht_path("ref.json")),
+                         0);
+        done = 1;
+    }
+    assert_int_equal(ht_load_result(ht_path("ref.json"), ref), 0);
+}
+
+/* Live result against the log result: identical when nothing was lost. */
+static void check_live(const char *label, const char *json)
+{
+    ht_result_t live, ref;
+    const ht_unit_t *u;
+    int i;
+    reference(&ref);
+    assert_int_equal(ht_load_result(json, &live), 0);
+    assert_int_equal(live.n, 1);
+    u = &live.unit[0];
+    printf("    %s: %ld samples received, %ld lost, ended by \"end\": %s\n", label, u->samples,
+           u->lost_samples, hj_num(live.input, "end", 0) ? "yes" : "no");
+    assert_true(hj_num(live.input, "end", 0) == 1);
+    assert_int_equal(hj_num(live.input, "malformed", -1), 0);
+    assert_int_equal(u->samples + u->lost_samples, ref.unit[0].samples);
+    if (u->lost_samples == 0) {
+        for (i = 0; i < u->n; i++) {
+            assert_true(u->p[i].estimate == ref.unit[0].p[i].estimate);
+            assert_true(u->p[i].sigma == ref.unit[0].p[i].sigma);
+        }
+        printf("    %s: bit-identical to the log replay\n", label);
+    } else {
+        /* the network lost samples (a loaded machine): still a good result */
+        ht_print_unit(label, u, 4.0);
+        assert_true(ht_worst_z(u, NULL, NULL, NULL) < 4.0);
+    }
+    ht_free_result(&live);
+    ht_free_result(&ref);
+}
+
+static void test_live_over_loopback(void **state)
+{
+    (void)state;
+    if (!namespaces_available()) {
+        skip();
+    }
+    assert_int_equal(ht_sh("unshare -n bash %s/netns_run.sh loopback %s %s " GEN_ARGS " --speed " SPEED,
+                           HOST_TEST_DIR, HOST_BIN_DIR, ht_dir()),
+                     0);
+    check_live("loopback, ttl=0", ht_path("live.json"));
+}
+
+static void test_live_two_hosts_over_veth(void **state)
+{
+    (void)state;
+    if (!namespaces_available()) {
+        skip();
+    }
+    assert_int_equal(ht_sh("unshare -n bash %s/netns_run.sh veth 1 %s %s " GEN_ARGS " --speed " SPEED,
+                           HOST_TEST_DIR, HOST_BIN_DIR, ht_dir()),
+                     0);
+    check_live("two namespaces over veth, ttl=1", ht_path("live.json"));
+}
+
+/* ttl=0 keeps the datagrams on the sending machine: the other PC hears
+ * nothing, and host_sim ends on its timeout with no unit. */
+static void test_ttl0_stays_on_the_machine(void **state)
+{
+    ht_result_t r;
+    (void)state;
+    if (!namespaces_available()) {
+        skip();
+    }
+    assert_int_equal(ht_sh("HOST_TIMEOUT=1 unshare -n bash %s/netns_run.sh veth 0 %s %s "
+                           "--duration 60 --speed 100",
+                           HOST_TEST_DIR, HOST_BIN_DIR, ht_dir()),
+                     0);
+    assert_int_equal(ht_load_result(ht_path("live.json"), &r), 0);
+    assert_int_equal(r.n, 0);
+    assert_int_equal(hj_num(r.input, "messages", -1), 0);
+    ht_free_result(&r);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_live_over_loopback),
+        cmocka_unit_test(test_live_two_hosts_over_veth),
+        cmocka_unit_test(test_ttl0_stays_on_the_machine),
+    };
+    return cmocka_run_group_tests_name("host: live LCM in network namespaces", tests, NULL, NULL);
+}
