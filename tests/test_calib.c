@@ -147,6 +147,88 @@ static void test_lever_arm_and_gsens_estimated_within_4_sigma(void **state)
 }
 #endif
 
+/* Faults injected into a nav run: lost samples (bridged), a saturated
+ * sample, a repeated sample, the clock jumping 5 s forward, the gyro-x
+ * temperature channel dying, and the re-mounts done as data gaps (the
+ * attitude is lost: re-alignment). Each is counted; the result stays
+ * consistent with its sigmas. */
+typedef struct {
+    int64_t clock_offset;
+    int dup_done, sat_done;
+} faults_t;
+
+static sc_sim_fault_action_t inject(void *user, sc_sim_event_t *ev)
+{
+    faults_t *f = user;
+    if (ev->type == SC_SIM_EV_IMU) {
+        const double t = ev->imu.t;
+        if (t > 700.0) {
+            f->clock_offset = 5000000;
+        }
+        ev->imu.utime += f->clock_offset;
+        if (t > 300.0 && t < 300.035) {
+            return SC_SIM_FAULT_DROP;       /* 3 samples lost */
+        }
+        if (t > 500.0 && !f->sat_done) {
+            f->sat_done = 1;
+            ev->imu.status |= SC_SIM_ST_GYRO_SAT;
+        }
+        if (t > 600.0 && !f->dup_done) {
+            f->dup_done = 1;
+            return SC_SIM_FAULT_DUPLICATE;
+        }
+    } else {
+        ev->temp.utime += f->clock_offset;
+    }
+    return SC_SIM_FAULT_PASS;
+}
+
+static void test_faults_are_counted_and_the_result_stays_consistent(void **state)
+{
+    sc_sim_config_t s;
+    sc_config_t c;
+    sc_sim_plan_opts_t po;
+    static faults_t f;
+    const sc_counters_t *k;
+    double ss = 0.0, worst = 0.0;
+    int i;
+    (void)state;
+    setup_run(SC_GRADE_NAV, 0, 21, &s, &c);
+    sc_sim_plan_opts_default(&po);
+    po.remount_gap = 1;
+    assert_int_equal(sc_sim_plan_three_cycles(&s, &po), SC_OK);
+    memset(&f, 0, sizeof f);
+    s.fault_cb = inject;
+    s.fault_user = &f;
+    s.temp_dead_mask = 1u << 3; /* gyro x temperature */
+    s.temp_dead_from = 800.0;
+    assert_int_equal(run_sim(&s, &c, &g_out), 0);
+    k = &g_out.res.counters;
+    printf("    lost %u bridged %u rej_status %u rej_duplicate %u time_anomalies %u "
+           "realignments %u temp_substituted %u thermal rej_flagged %u\n",
+           k->lost, k->bridged, k->rej_status, k->rej_duplicate, k->time_anomalies,
+           k->realignments, k->temp_substituted, g_out.res.thermal.rej_flagged);
+    assert_int_equal(k->rej_status, 1);
+    assert_int_equal(k->rej_duplicate, 1);
+    assert_int_equal(k->bridged, 4);          /* the 3 lost and the saturated one */
+    assert_true(k->time_anomalies >= 1);
+    assert_int_equal(k->realignments, 2);     /* two re-mounts as data gaps */
+    assert_int_equal(k->lost, 3 + 2 * 6000); /* 3 dropped, two 60 s gaps */
+    assert_true(k->temp_substituted > 1000);
+    assert_true(g_out.res.thermal.rej_flagged > 1000);
+    assert_int_equal(g_out.res.phase, SC_PHASE_RUNNING);
+    for (i = 0; i < SC_N_PARAMS; i++) {
+        const double r = g_out.err[i] / g_out.sigma[i];
+        assert_true(isfinite(r) && g_out.sigma[i] > 0.0);
+        ss += r * r;
+        if (fabs(r) > worst) {
+            worst = fabs(r);
+        }
+    }
+    printf("    with faults: RMS error/sigma %.2f, max %.2f\n", sqrt(ss / SC_N_PARAMS), worst);
+    assert_true(worst < 4.5);
+}
+
 /* Checkpoint mid-run, restore into wiped memory, continue: the result is
  * the uninterrupted run's, bit for bit. */
 static void test_checkpoint_resume_is_bit_exact(void **state)
@@ -223,7 +305,7 @@ static void test_bad_samples_rejected_and_counted(void **state)
     assert_int_equal(r.counters.rej_order, 2);
     assert_int_equal(r.counters.rej_status, 1);
     assert_int_equal(r.counters.rej_range, 1);
-    assert_int_equal(r.counters.lost, 2);
+    assert_int_equal(r.counters.lost, 0);     /* both missing ones were rejected, not lost */
     assert_int_equal(r.counters.bridged, 2);
     for (k = 0; k < SC_N_PARAMS; k++) {
         assert_true(isfinite((double)r.value[k]) && isfinite((double)r.sigma[k]));
@@ -388,6 +470,7 @@ int main(void)
         cmocka_unit_test(test_checkpoint_resume_is_bit_exact),
         cmocka_unit_test(test_checkpoint_corrupted_or_truncated_is_refused),
         cmocka_unit_test(test_bad_samples_rejected_and_counted),
+        cmocka_unit_test(test_faults_are_counted_and_the_result_stays_consistent),
         cmocka_unit_test(test_degenerate_profiles_do_not_separate_bias_tdot),
         cmocka_unit_test(test_heading_uncertainty_of_gyrocompassing_keeps_gyro_biases_consistent),
         cmocka_unit_test(test_float_and_double_agree_with_golden),

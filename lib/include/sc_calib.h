@@ -96,7 +96,7 @@ sc_status_t sc_config_default(sc_config_t *cfg, sc_grade_t grade);
 typedef struct {
     uint32_t samples;           /* IMU samples offered */
     uint32_t used;              /* integrated */
-    uint32_t lost;              /* seq gaps (samples that never arrived) */
+    uint32_t lost;              /* samples that never arrived (seq gaps) */
     uint32_t bridged;           /* lost or rejected samples bridged by interpolation */
     uint32_t rej_status;        /* saturation / fault flags */
     uint32_t rej_duplicate;     /* repeated seq */
@@ -155,6 +155,7 @@ typedef struct {
     int64_t t0_us;
     int64_t interval_start_us;
     int32_t last_seq;
+    int32_t rej_since_good;          /* rejected samples since the last good one */
     int32_t have_last;
     int32_t last_dth[3], last_dv[3]; /* last good sample, for bridging */
     int32_t nominal_dt_us;

@@ -473,10 +473,12 @@ sc_status_t sc_push_imu(sc_calib_t *c, int64_t utime_us, int32_t seq,
     }
     if ((status & (SC_IMU_GYRO_SAT | SC_IMU_ACC_SAT | SC_IMU_FAULT)) != 0u) {
         c->cnt.rej_status++;
+        c->rej_since_good++;
         return SC_E_REJECTED; /* counted; the next good sample bridges it */
     }
     if (absurd(c, dtheta_counts, dv_counts)) {
         c->cnt.rej_range++;
+        c->rej_since_good++;
         return SC_E_REJECTED;
     }
     if (!c->have_last) {
@@ -496,7 +498,8 @@ sc_status_t sc_push_imu(sc_calib_t *c, int64_t utime_us, int32_t seq,
     if (dseq > 1) {
         const int32_t missing = dseq - 1;
         const int64_t since = utime_us - c->last_utime_us;
-        c->cnt.lost += (uint32_t)missing; /* includes rejected ones, see docs */
+        /* lost: never arrived; the rejected ones are counted as such */
+        c->cnt.lost += (uint32_t)(missing > c->rej_since_good ? missing - c->rej_since_good : 0);
         if (missing <= c->cfg.max_bridge
             && since <= (int64_t)(dseq + 1) * c->nominal_dt_us) {
             bridge(c, missing, dtheta_counts, dv_counts);
@@ -525,6 +528,7 @@ sc_status_t sc_push_imu(sc_calib_t *c, int64_t utime_us, int32_t seq,
     }
     c->last_seq = seq;
     c->last_utime_us = utime_us;
+    c->rej_since_good = 0;
     for (i = 0; i < 3; i++) {
         c->last_dth[i] = dtheta_counts[i];
         c->last_dv[i] = dv_counts[i];

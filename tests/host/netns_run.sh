@@ -10,8 +10,10 @@
 #       calibration PC: the generator here, host_sim in the other, ttl=TTL
 #
 # host_sim writes OUT/live.json and its report OUT/report.txt; the
-# generator's summary goes to OUT/gen.txt. Exit status: non-zero if a
-# process failed or host_sim did not start.
+# generator's summary goes to OUT/gen.txt. In loopback mode lcm-logger
+# (when installed) records everything on the network to OUT/recorded.lcmlog,
+# host_sim's SELFCAL_ESTIMATE included. Exit status: non-zero if a process
+# failed or host_sim did not start.
 set -u
 mode=$1
 shift
@@ -65,10 +67,22 @@ for _ in $(seq 200); do
     sleep 0.02
 done
 [ -f "$out/ready" ] || fail "host_sim did not start: $(cat "$out/host.txt")"
+logger=""
+rm -f "$out/recorded.lcmlog"
+if [ "$mode" = loopback ] && command -v lcm-logger >/dev/null; then
+    lcm-logger -q -f -l "$url" "$out/recorded.lcmlog" &
+    logger=$!
+    sleep 0.5 # lcm-logger has no ready signal
+fi
 "$bin/sc_gen" --lcm "$url" "$@" 2>"$out/gen.txt"
 gen_rc=$?
 wait "$hs"
 hs_rc=$?
+if [ -n "$logger" ]; then
+    sleep 0.2
+    kill -INT "$logger" 2>/dev/null
+    wait "$logger"
+fi
 [ -n "$peer" ] && kill "$peer" 2>/dev/null
 [ "$gen_rc" = 0 ] || fail "sc_gen failed ($gen_rc): $(cat "$out/gen.txt")"
 [ "$hs_rc" = 0 ] || fail "host_sim failed ($hs_rc): $(cat "$out/host.txt")"

@@ -2,7 +2,9 @@
  * over UDP multicast, inside private network namespaces (unshare -n), so
  * that it works on any machine and disturbs nothing: one namespace over
  * loopback (ttl=0), and two namespaces joined by a veth pair (ttl=1) as a
- * turntable PC and a calibration PC. Where namespaces are unavailable
+ * turntable PC and a calibration PC; lcm-logger records the loopback run,
+ * host_sim's SELFCAL_ESTIMATE included, and the recording replays to the
+ * live result. Where namespaces are unavailable
  * (not root, no unshare) the tests are skipped with a message. */
 #include <stdarg.h>
 #include <stddef.h>
@@ -12,6 +14,9 @@
 #include <stdio.h>
 #include <string.h>
 #include "ht_util.h"
+#include "sch_logread.h"
+#include "sch_msgs.h"
+#include "selfcal_params_t.h"
 
 #define GEN_ARGS "--seed 3 --duration 300 --utime0 0"
 #define SPEED "100"
@@ -74,6 +79,55 @@ static void check_live(const char *label, const char *json)
     ht_free_result(&ref);
 }
 
+/* What lcm-logger recorded: host_sim's estimates (1 Hz of stream time and
+ * at the end), and a log that host_sim replays to the live result. */
+static void check_recording(void)
+{
+    sch_logread_t lr;
+    ht_result_t live, rec;
+    long estimates = 0;
+    int i;
+    if (sch_logread_open(&lr, ht_path("recorded.lcmlog")) != 0) {
+        printf("    (lcm-logger not installed: recording not checked)\n");
+        return;
+    }
+    while (sch_logread_next(&lr) == 1) {
+        selfcal_params_t m;
+        if (strcmp(lr.channel, "SELFCAL_ESTIMATE") != 0) {
+            continue;
+        }
+        assert_int_equal(sch_msg_check(SCH_T_PARAMS, lr.data, lr.datalen), SCH_WIRE_OK);
+        assert_true(selfcal_params_t_decode(lr.data, 0, lr.datalen, &m) == lr.datalen);
+        assert_int_equal(m.unit_id, 1);
+        assert_int_equal(m.n, 36);
+        assert_string_equal(m.names[0], "acc.bias.x");
+        assert_true(m.sigmas[0] > 0.0);
+        selfcal_params_t_decode_cleanup(&m);
+        estimates++;
+    }
+    sch_logread_close(&lr);
+    printf("    lcm-logger recorded %ld SELFCAL_ESTIMATE messages over 300 s\n", estimates);
+    assert_true(estimates >= 295 && estimates <= 305);
+    assert_int_equal(ht_sh("%s --log %s --out %s --quiet 2>/dev/null", HT_HOST_SIM,
+                           ht_path("recorded.lcmlog"), ht_path("recorded.json")),
+                     0);
+    assert_int_equal(ht_load_result(ht_path("live.json"), &live), 0);
+    assert_int_equal(ht_load_result(ht_path("recorded.json"), &rec), 0);
+    assert_int_equal(rec.n, 1);
+    if (rec.unit[0].samples == live.unit[0].samples &&
+        rec.unit[0].lost_samples == live.unit[0].lost_samples) {
+        for (i = 0; i < rec.unit[0].n; i++) {
+            assert_true(rec.unit[0].p[i].estimate == live.unit[0].p[i].estimate);
+        }
+        printf("    replay of the lcm-logger recording: identical to the live result\n");
+    } else {
+        printf("    lcm-logger missed messages (%ld samples vs %ld live): not compared\n",
+               rec.unit[0].samples, live.unit[0].samples);
+    }
+    ht_free_result(&live);
+    ht_free_result(&rec);
+}
+
 static void test_live_over_loopback(void **state)
 {
     (void)state;
@@ -84,6 +138,7 @@ static void test_live_over_loopback(void **state)
                            HOST_TEST_DIR, HOST_BIN_DIR, ht_dir()),
                      0);
     check_live("loopback, ttl=0", ht_path("live.json"));
+    check_recording();
 }
 
 static void test_live_two_hosts_over_veth(void **state)

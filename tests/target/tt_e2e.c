@@ -229,7 +229,7 @@ static void test_e2e_store_and_apply(void)
     const int32_t dth[3] = {1000, -2000, 3000}, dv[3] = {10, 20, 98155};
     const sc_real_t T[6] = {30, 30, 30, 31, 31, 31}, Td[6] = {0, 0, 0, 0.01f, 0.01f, 0.01f};
     sc_coeffs_t k;
-    uint32_t s_ins, l_ins, s_st, l_st;
+    uint32_t s_ins, l_ins, s_st, l_st, c_ins, c_st;
     sc_status_t st;
     if (!have_input) {
         TT_CHECK(have_input);
@@ -245,10 +245,13 @@ static void test_e2e_store_and_apply(void)
     TT_CHECK(memcmp(&r, &back, sizeof r) == 0);
     TT_EQ(sc_coeffs_from_calib(&cal, &k), SC_OK);
     TT_EQ(sc_compensate(&k, 1e-7f, 1e-6f, dth, dv, 0.01f, T, Td, a, b), SC_OK);
-    TT_EQ(sc_compensate(&back.coeffs, 1e-7f, 1e-6f, dth, dv, 0.01f, T, Td, a2, b2), SC_OK);
+    TT_STACK(c_st, TT_INSNS(c_ins, st = sc_compensate(&back.coeffs, 1e-7f, 1e-6f, dth, dv, 0.01f,
+                                                      T, Td, a2, b2)));
+    TT_EQ(st, SC_OK);
     TT_CHECK(memcmp(a, a2, sizeof a) == 0 && memcmp(b, b2, sizeof b) == 0);
     sc_m4_printf("    result record: save %u instructions %u bytes stack, load %u instructions %u "
-                 "bytes stack\n", s_ins, s_st, l_ins, l_st);
+                 "bytes stack; navigation mode sc_compensate %u instructions %u bytes stack\n",
+                 s_ins, s_st, l_ins, l_st, c_ins, c_st);
 }
 
 static void test_e2e_cost_report(void)
