@@ -159,6 +159,7 @@ typedef struct {
     int32_t have_last;
     int32_t last_dth[3], last_dv[3]; /* last good sample, for bridging */
     int32_t nominal_dt_us;
+    int32_t max_dth_counts, max_dv_counts; /* plausibility limits per sample */
     sc_real_t duration_s;
     /* parts */
     sc_align_t align;

@@ -117,6 +117,13 @@ sc_status_t sc_init(sc_calib_t *c, const sc_config_t *cfg)
     c->cfg = *cfg;
     dt = SC_R(1.0) / cfg->sample_rate_hz;
     c->nominal_dt_us = (int32_t)(SC_R(1e6) * dt + SC_R(0.5));
+    {
+        /* plausibility limits in counts per sample, clamped to int32 */
+        const sc_real_t th = cfg->max_rate * dt / cfg->dtheta_lsb;
+        const sc_real_t v = cfg->max_accel * dt / cfg->dv_lsb;
+        c->max_dth_counts = th < SC_R(2.1e9) ? (int32_t)th : INT32_MAX;
+        c->max_dv_counts = v < SC_R(2.1e9) ? (int32_t)v : INT32_MAX;
+    }
     ac.block_len = (int32_t)(cfg->sample_rate_hz / SC_R(10.0) + SC_R(0.5));
     if (ac.block_len < 1) {
         ac.block_len = 1;
@@ -399,12 +406,10 @@ static void maybe_close_interval(sc_calib_t *c, int64_t t_us)
 
 static int absurd(const sc_calib_t *c, const int32_t dth[3], const int32_t dv[3])
 {
-    const sc_real_t dt = SC_R(1.0) / c->cfg.sample_rate_hz;
-    const sc_real_t max_th = c->cfg.max_rate * dt / c->cfg.dtheta_lsb;
-    const sc_real_t max_v = c->cfg.max_accel * dt / c->cfg.dv_lsb;
     int i;
     for (i = 0; i < 3; i++) {
-        if (sc_fabs((sc_real_t)dth[i]) > max_th || sc_fabs((sc_real_t)dv[i]) > max_v) {
+        if (dth[i] > c->max_dth_counts || dth[i] < -c->max_dth_counts
+            || dv[i] > c->max_dv_counts || dv[i] < -c->max_dv_counts) {
             return 1;
         }
     }
