@@ -56,7 +56,7 @@ TEST_BIN := $(patsubst tests/%.c,$(BUILD)/tests/%,$(TEST_SRC))
 BENCH_SRC := $(wildcard bench/bench_*.c)
 BENCH_BIN := $(patsubst bench/%.c,$(BUILD)/bench/%,$(BENCH_SRC))
 
-.PHONY: all lib tests test bench size demo target target-test install clean help prereqs report golden
+.PHONY: all lib tests test bench size demo target target-test target-check target-size target-bench install clean help prereqs report golden
 
 all: lib tests
 
@@ -98,7 +98,8 @@ test: prereqs
 
 bench: prereqs
 	@$(MAKE) --no-print-directory SC_REAL=$(SC_REAL) $(BENCH_BIN)
-	@bash scripts/bench.sh $(BUILD)
+	@s=0; bash scripts/bench.sh $(BUILD) || s=1; \
+	$(MAKE) --no-print-directory target-bench || s=1; exit $$s
 
 # Accuracy table of one simulated experiment:
 #   make report GRADE=nav|mems MODE=noisy|ideal SEED=1 PROFILE=self-heating|chamber|single-exp|ramp|constant
@@ -122,6 +123,7 @@ golden:
 
 size: lib
 	@size $(LIB_A) | awk 'NR==1 || /TOTALS/ {print} NR>1 && !/TOTALS/ {t+=$$1; d+=$$2; b+=$$3} END {printf "library total: text %d data %d bss %d bytes\n", t, d, b}' || true
+	@$(MAKE) --no-print-directory target-size
 
 # The host toolchain (LCM, generator, host_sim, demo) and the firmware
 # target (Cortex-M4F under QEMU) live in their own fragments. They may add
@@ -146,12 +148,16 @@ help:
 	@echo "  make              library and test programs (SC_REAL=$(SC_REAL))"
 	@echo "  make test         install prerequisites if missing, run every suite"
 	@echo "  make demo         generator -> LCM -> host_sim -> report and plot"
-	@echo "  make bench        instruction counts (callgrind) side by side, with ratios"
-	@echo "  make size         text/data/bss of libselfcal.a"
+	@echo "  make host         sc_gen, host_sim; also host-rtf host-accuracy host-golden host-lever"
+	@echo "  make bench        instruction counts (callgrind) side by side, with ratios; then target-bench"
+	@echo "  make size         text/data/bss of libselfcal.a; then target-size"
 	@echo "  make report       accuracy table of one simulated run (GRADE= MODE= SEED= PROFILE=)"
 	@echo "  make golden       rewrite tests/golden/ from the double build (change indicator)"
-	@echo "  make target       Cortex-M4F build (CROSS_COMPILE=arm-none-eabi-)"
-	@echo "  make target-test  target tests under qemu-system-arm"
+	@echo "  make target       Cortex-M4F float32 libselfcal.a, test and bench firmware (build/target)"
+	@echo "  make target-test  target-check, then unit/storage/e2e tests under qemu-system-arm"
+	@echo "  make target-check no soft double, heap or stdio in the target library (also as linked)"
+	@echo "  make target-size  target text/data/bss at -Os and -O2, sizeof(sc_calib_t), stack per entry"
+	@echo "  make target-bench host (callgrind) and Cortex-M4F (QEMU) instruction counts, CPU share"
 	@echo "  make install      headers, libselfcal.a and selfcal.pc under PREFIX=$(PREFIX)"
 	@echo "  make clean        remove build/"
 	@echo "Variables: SC_REAL=double|float SAN=1 BUILD=dir PREFIX=dir CROSS_COMPILE=prefix"

@@ -5,7 +5,7 @@
 set -eu
 
 PKGS="liblcm-dev liblcm-bin libcmocka-dev gcc-arm-none-eabi libnewlib-arm-none-eabi
-qemu-system-arm valgrind gnuplot-nox make gcc"
+qemu-system-arm valgrind gnuplot-nox make gcc iproute2"
 PKGS="$PKGS $*"
 
 missing=""

@@ -543,6 +543,40 @@ static void test_silently_lost_write_is_detected(void **state)
     assert_int_equal(sc_store_save(&cfg, 5, a, sizeof a), SC_E_IO);
 }
 
+/* Storage that changes under a load (or a disturbed read): the copy in RAM
+ * does not match the record's CRC, and the load says so. */
+static uint32_t flaky_addr;
+static int flaky_reads;
+static int read_flaky(void *ctx, uint32_t addr, void *buf, uint32_t len)
+{
+    const int rc = dev_read(ctx, addr, buf, len);
+    if (rc == 0 && addr == flaky_addr && ++flaky_reads == 2) {
+        ((uint8_t *)buf)[0] ^= 0x01; /* the second read of the payload's first chunk */
+    }
+    return rc;
+}
+
+static void test_payload_changing_under_load_is_caught(void **state)
+{
+    static uint8_t a[200], got[200];
+    sc_store_cfg_t cfg;
+    sc_store_info_t info;
+    uint32_t len;
+    (void)state;
+    dev_reset(1);
+    cfg = make_cfg(1, 0, 4096, 4);
+    fill(a, sizeof a, 1);
+    assert_int_equal(sc_store_save(&cfg, 5, a, sizeof a), SC_OK);
+    assert_int_equal(sc_store_find(&cfg, 5, &info), SC_OK);
+    flaky_addr = info.addr;
+    flaky_reads = 0;
+    cfg.read = read_flaky;
+    assert_int_equal(sc_store_load(&cfg, 5, got, sizeof got, &len, &info), SC_E_CRC);
+    flaky_reads = 10; /* reads are fine again */
+    assert_int_equal(sc_store_load(&cfg, 5, got, sizeof got, &len, &info), SC_OK);
+    assert_memory_equal(got, a, sizeof a);
+}
+
 /* --------------------------------------------------- result, checkpoint */
 
 static void init_calib(sc_calib_t *c)
@@ -646,6 +680,7 @@ int main(void)
         cmocka_unit_test(test_other_type_and_version_are_format_errors),
         cmocka_unit_test(test_bad_config_and_io_errors),
         cmocka_unit_test(test_silently_lost_write_is_detected),
+        cmocka_unit_test(test_payload_changing_under_load_is_caught),
         cmocka_unit_test(test_result_roundtrip),
         cmocka_unit_test(test_checkpoint_roundtrip),
     };

@@ -27,6 +27,12 @@
  * full when the next interval would close, the open interval simply grows
  * (no data is lost; the late cycle is counted).
  *
+ * One execution context per instance: sc_push_imu and sc_step both modify
+ * it (the closing sample latches and applies feedback, a bridged gap
+ * inflates the covariance), so sc_step must not be preempted by
+ * sc_push_imu on the same instance. Queue samples in the driver's interrupt
+ * and call both from one task (docs/FIRMWARE.md).
+ *
  * Every function returns SC_OK or a negative sc_status_t. Bad input never
  * crashes and never corrupts the filter: it is rejected and counted in
  * sc_counters_t (sc_get_result).
@@ -143,7 +149,6 @@ typedef struct {
     sc_ud_t ud;
     sc_real_t p[SC_N_STATES];       /* estimates applied, internal units (att/earth: 0) */
     sc_real_t x[SC_N_STATES];       /* filter mean: not yet applied part */
-    sc_real_t delta_pending[SC_N_STATES]; /* applied when the latched interval closed */
     sc_real_t u_hat[3];             /* the filter's Earth rate, computed frame, rad/s */
     sc_real_t u_sd[3];              /* the Earth rate the integrator removes itself */
     sc_real_t C_prev[9];            /* C' of the previous sample */
@@ -172,6 +177,7 @@ typedef struct {
     sc_model_acc_t acc;
     /* the latched interval, waiting for sc_step */
     int32_t pending;
+    int32_t att_applied;            /* the latch's attitude feedback was taken */
     sc_model_acc_t acc_latched;
     sc_real_t dv_ref_latched[3];
     sc_model_temps_t temps_latched;

@@ -172,8 +172,19 @@ static inline sc_ff_t sc_ff_div_r(sc_ff_t a, sc_real_t b)
  * (double build); integer arithmetic only besides the two conversions. */
 static inline sc_ff_t sc_ff_from_i64(int64_t n)
 {
+#if SC_REAL_DOUBLE
     sc_real_t hi = (sc_real_t)n;
     return sc_ff_make(hi, (sc_real_t)(n - (int64_t)hi));
+#else
+    /* No float <-> int64 conversion: on a single-precision FPU libgcc does
+     * (int64_t)float (__aeabi_f2lz) in soft double. n = nh 2^24 + nl with
+     * 0 <= nl < 2^24 and |nh| < 2^24: both convert exactly, |nh 2^24| >= nl
+     * (or nh = 0), and the fast two-sum gives hi = the nearest float to n
+     * and lo = n - hi exactly, as the conversion did. */
+    const int64_t nl = n & 0xFFFFFF;
+    const int32_t nh = (int32_t)((n - nl) / 16777216);
+    return sc_ff_fast_two_sum((sc_real_t)nh * SC_R(16777216.0), (sc_real_t)(int32_t)nl);
+#endif
 }
 
 #endif /* SC_FF_H */

@@ -37,12 +37,15 @@
  * build configuration, on the same kind of processor, not interchanged
  * between a double host build and a float32 target.
  *
- * No allocation, no globals; all reads and writes go through a 64-byte
- * aligned buffer on the stack (SC_STORE_CHUNK), so the callbacks always get
- * an address and a length that are multiples of prog_size and a buffer
- * aligned to 8 bytes. Time: a save costs one erase of the slot plus
- * ceil(len / 64) + 2 program calls; a load reads and CRCs both slots
- * (about 10 instructions per byte, nibble-table CRC).
+ * No allocation, no globals. Writes are staged through a 64-byte buffer on
+ * the stack (SC_STORE_CHUNK), so prog always gets an address and a length
+ * that are multiples of prog_size and a buffer aligned to 8 bytes; reads
+ * are made in pieces of at most SC_STORE_CHUNK bytes. Time: a save scans
+ * both slots, erases one, makes ceil(len / 64) + 2 program calls and reads
+ * the slot back; a load reads and CRCs both slots and the payload once more
+ * (about 10 instructions per byte, nibble-table CRC). Stack: at most 680
+ * bytes (sc_store_load_result, float build, -O2). Not reentrant per
+ * region: one caller at a time.
  */
 #ifndef SC_STORE_H
 #define SC_STORE_H
@@ -99,6 +102,7 @@ typedef struct {
     uint32_t type;
     uint32_t seq;               /* 1 for the first save, +1 per save (wraps) */
     uint32_t len;               /* payload bytes */
+    uint32_t crc;               /* CRC-32 of the payload */
     int slot;                   /* 0 or 1 */
     uint32_t addr;              /* storage address of the payload */
 } sc_store_info_t;
@@ -130,8 +134,8 @@ sc_status_t sc_store_save(const sc_store_cfg_t *cfg, uint32_t type, const void *
 sc_status_t sc_store_find(const sc_store_cfg_t *cfg, uint32_t type, sc_store_info_t *info);
 
 /*
- * sc_store_find, then reads the payload into buf (cap bytes) and checks its
- * CRC once more in RAM. *len (may be NULL) receives the payload length,
+ * sc_store_find, then reads the payload into buf (cap bytes) and checks the
+ * CRC of what arrived in RAM against the record's. *len (may be NULL) receives the payload length,
  * also on SC_E_ARG when cap is too small; info may be NULL. Errors: those
  * of sc_store_find, SC_E_ARG (cap too small), SC_E_CRC (the payload read
  * back does not match: storage changed under the load); buf is then

@@ -284,9 +284,14 @@ static sc_status_t do_align(sc_calib_t *c, int64_t t_us)
     }
     memset(c->C_prev, 0, sizeof c->C_prev);
     sc_quat_to_dcm(q, c->C_prev);
+    if (c->pending) {
+        /* the latched interval is dropped: what was applied at its latch
+         * (the whole mean) must not be applied again */
+        memset(c->x, 0, sizeof c->x);
+        c->cnt.late_cycles++;
+    }
     c->phase = SC_PHASE_RUNNING;
     c->pending = 0;
-    memset(c->delta_pending, 0, sizeof c->delta_pending);
     return start_interval(c, t_us);
 }
 
@@ -298,22 +303,21 @@ static void realign(sc_calib_t *c)
     sc_model_acc_reset(&c->acc);
 }
 
-/* Feedback of the filter's mean at an interval boundary (see top). */
-static void apply_feedback(sc_calib_t *c, sc_real_t delta[NS])
+/* Feedback of the filter's mean at an interval boundary (see top). The
+ * amount applied is the mean itself, which nothing changes until the latched
+ * interval's sc_step subtracts it (no copy is kept); only a refused
+ * attitude correction is remembered. */
+static void apply_feedback(sc_calib_t *c)
 {
     sc_real_t xr[3];
     int i;
-    for (i = 0; i < NS; i++) {
-        delta[i] = c->x[i];
-    }
     for (i = 0; i < 3; i++) {
         xr[i] = c->x[SC_X_ATT + i] * MRAD;
     }
+    c->att_applied = 1;
     if (sc_strapdown_correct_attitude(&c->sd, xr) != SC_OK) {
         c->cnt.numeric_errors++;
-        for (i = 0; i < 3; i++) {
-            delta[i] = SC_R(0.0);
-        }
+        c->att_applied = 0;
     }
     c->u_hat[0] += c->x[SC_X_EARTH + 0] * DEGH;
     c->u_hat[1] += c->x[SC_X_EARTH + 1] * DEGH;
@@ -397,7 +401,7 @@ static void maybe_close_interval(sc_calib_t *c, int64_t t_us)
         c->cnt.temp_substituted++;
     }
     /* apply what the filter knows now; the latched interval remembers it */
-    apply_feedback(c, c->delta_pending);
+    apply_feedback(c);
     c->pending = 1;
     (void)start_interval(c, t_us);
 }
@@ -578,7 +582,7 @@ sc_status_t sc_step(sc_calib_t *c)
 {
     sc_model_env_t env;
     sc_model_rows_t *o;
-    sc_real_t xa[3];
+    sc_real_t xa[3], x_applied[NS];
     sc_status_t st;
     int i, k, nmeas;
     if (c == NULL) {
@@ -588,6 +592,9 @@ sc_status_t sc_step(sc_calib_t *c)
         return SC_OK;
     }
     c->pending = 0;
+    for (i = 0; i < NS; i++) {
+        x_applied[i] = c->x[i]; /* applied when the interval was latched */
+    }
     o = &c->rows;
     env.gravity = c->cfg.gravity;
     env.u_hat[0] = c->u_hat_latched[0];
@@ -666,8 +673,9 @@ sc_status_t sc_step(sc_calib_t *c)
     }
     /* now relative to what was applied at the latch */
     for (i = 0; i < NS; i++) {
-        c->x[i] -= c->delta_pending[i];
-        c->delta_pending[i] = SC_R(0.0);
+        if (i >= 3 || c->att_applied) {
+            c->x[i] -= x_applied[i];
+        }
     }
     c->cnt.cycles++;
     return SC_OK;

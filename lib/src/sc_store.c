@@ -232,6 +232,7 @@ sc_status_t sc_store_find(const sc_store_cfg_t *cfg, uint32_t type, sc_store_inf
     info->type = type;
     info->seq = sl[best].seq;
     info->len = sl[best].len;
+    info->crc = sl[best].crc;
     info->slot = best;
     info->addr = cfg->slot_addr[best] + data_off(cfg);
     return SC_OK;
@@ -242,9 +243,8 @@ sc_status_t sc_store_load(const sc_store_cfg_t *cfg, uint32_t type, void *buf, u
 {
     sc_store_info_t in;
     uint8_t *dst = (uint8_t *)buf;
-    uint32_t off, crc;
+    uint32_t off;
     sc_status_t st;
-    slot_t sl[2];
     if (!cfg_ok(cfg) || (buf == NULL && cap > 0u)) {
         return SC_E_ARG;
     }
@@ -264,13 +264,9 @@ sc_status_t sc_store_load(const sc_store_cfg_t *cfg, uint32_t type, void *buf, u
             return SC_E_IO;
         }
     }
-    /* the bytes in RAM are the ones that were checked */
-    st = scan_slot(cfg, in.slot, type, &sl[0]);
-    if (st != SC_OK) {
-        return st;
-    }
-    crc = ~crc_update(0xFFFFFFFFu, dst, in.len);
-    if (sl[0].state != SLOT_VALID || sl[0].seq != in.seq || crc != sl[0].crc) {
+    /* the bytes in RAM are those of the record (storage did not change
+     * under the load, the read was not disturbed) */
+    if (~crc_update(0xFFFFFFFFu, dst, in.len) != in.crc) {
         return SC_E_CRC;
     }
     if (info != NULL) {

@@ -70,7 +70,8 @@ done
 logger=""
 rm -f "$out/recorded.lcmlog"
 if [ "$mode" = loopback ] && command -v lcm-logger >/dev/null; then
-    lcm-logger -q -f -l "$url" "$out/recorded.lcmlog" &
+    lcm-logger -q -f --lcm-url="$url&recv_buf_size=4194304" "$out/recorded.lcmlog" \
+        >"$out/logger.txt" 2>&1 &
     logger=$!
     sleep 0.5 # lcm-logger has no ready signal
 fi

@@ -1,8 +1,8 @@
 /* test_host_multi.c - end to end through a log file beyond the basic case:
  * three units on one table (each its own truth and calibration), the
  * multi-axis table plan, lost samples (seq gaps) counted alike by host_sim
- * and the library, and the MEMS grade (reported, loosely checked: its
- * vertical accelerometer channel has known consistency problems). */
+ * and the library, and the MEMS grade (reported, only sanity checked: it
+ * has known consistency problems in the accelerometer channels). */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -113,7 +113,7 @@ static void test_mems_grade_reported(void **state)
     run("--grade mems --seed 1", "--grade mems", &r);
     assert_int_equal(r.n, 1);
     c = hj_get(r.unit[0].json, "counters");
-    printf("    MEMS (not asserted, known vertical-accelerometer inconsistency):\n");
+    printf("    MEMS (not asserted: the library knows of consistency problems):\n");
     ht_print_unit("mems self-heating seed 1:", &r.unit[0], 4.0);
     assert_string_equal(hj_str(r.unit[0].json, "grade"), "mems");
     assert_string_equal(hj_str(r.unit[0].json, "phase"), "running");

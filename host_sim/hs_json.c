@@ -1,0 +1,140 @@
+/* hs_json.c - the result JSON (hs_json.h). */
+#include <math.h>
+#include <stdio.h>
+#include "hs_json.h"
+
+/* sc_real_t round-trips with 9 (float) or 17 (double) significant digits */
+#define REAL_DIGITS (sizeof(sc_real_t) == sizeof(float) ? 9 : 17)
+
+static void num(FILE *f, double v, int digits)
+{
+    if (isfinite(v)) {
+        fprintf(f, "%.*g", digits, v);
+    } else {
+        fputs("null", f); /* JSON has no NaN or infinity */
+    }
+}
+
+static void str(FILE *f, const char *s)
+{
+    fputc('"', f);
+    for (; *s != 0; s++) {
+        const unsigned char c = (unsigned char)*s;
+        if (c == '"' || c == '\\') {
+            fprintf(f, "\\%c", c);
+        } else if (c < 0x20) {
+            fprintf(f, "\\u%04x", c);
+        } else {
+            fputc(c, f);
+        }
+    }
+    fputc('"', f);
+}
+
+static void parameters(FILE *f, const hs_unit_t *u, const sc_result_t *r)
+{
+    int i;
+    fputs("     \"parameters\": [\n", f);
+    for (i = 0; i < r->n; i++) {
+        fputs("      {\"name\": ", f);
+        str(f, r->name[i]);
+        fputs(", \"unit\": ", f);
+        str(f, r->unit[i]);
+        fputs(", \"estimate\": ", f);
+        num(f, (double)r->value[i], REAL_DIGITS);
+        fputs(", \"sigma\": ", f);
+        num(f, (double)r->sigma[i], REAL_DIGITS);
+        fputs(", \"sigma0\": ", f);
+        num(f, (double)r->sigma0[i], REAL_DIGITS);
+        if (u->have_truth && u->has_truth[i]) {
+            fputs(", \"truth\": ", f);
+            num(f, u->truth[i], 17);
+        }
+        fprintf(f, "}%s\n", i + 1 < r->n ? "," : "");
+    }
+    fputs("     ],\n", f);
+}
+
+static void counters(FILE *f, const sc_counters_t *c)
+{
+    fprintf(f,
+            "     \"counters\": {\"samples\": %u, \"used\": %u, \"lost\": %u, \"bridged\": %u, "
+            "\"rej_status\": %u, \"rej_duplicate\": %u, \"rej_order\": %u, \"rej_range\": %u, "
+            "\"time_anomalies\": %u, \"realignments\": %u, \"cycles\": %u, "
+            "\"late_cycles\": %u, \"meas_used\": %u, \"meas_rejected\": %u, "
+            "\"numeric_errors\": %u, \"temp_substituted\": %u, \"no_temperature\": %u},\n",
+            c->samples, c->used, c->lost, c->bridged, c->rej_status, c->rej_duplicate,
+            c->rej_order, c->rej_range, c->time_anomalies, c->realignments, c->cycles,
+            c->late_cycles, c->meas_used, c->meas_rejected, c->numeric_errors,
+            c->temp_substituted, c->no_temperature);
+}
+
+static void unit(FILE *f, const hs_units_t *t, const hs_unit_t *u, const sc_result_t *r)
+{
+    const sc_counters_t *c = &r->counters;
+    fprintf(f, "    {\"unit_id\": %d, \"t_ref\": ", (int)u->unit_id);
+    num(f, (double)r->t_ref_c, REAL_DIGITS);
+    fprintf(f, ", \"samples\": %u, \"lost_samples\": %u, \"rejected_samples\": %u, "
+               "\"duration_s\": ",
+            c->samples, c->lost, hs_rejected_samples(c));
+    num(f, (double)r->duration_s, REAL_DIGITS);
+    fputs(",\n", f);
+    parameters(f, u, r);
+    fputs("     \"name\": ", f);
+    str(f, u->name);
+    fprintf(f, ", \"grade\": \"%s\", \"phase\": \"%s\",\n",
+            t->grade == SC_GRADE_MEMS ? "mems" : "nav",
+            r->phase == SC_PHASE_RUNNING ? "running" : "wait_static");
+    counters(f, c);
+    fprintf(f,
+            "     \"intake\": {\"imu_messages\": %ld, \"seq_lost\": %ld, \"imu_rejected\": %ld, "
+            "\"temperature_messages\": %ld, \"temperature_lost\": %ld, "
+            "\"config_messages\": %ld, \"config_changes\": %ld, \"truth_messages\": %ld, "
+            "\"truth_unmatched\": %d, \"before_config\": %ld, \"after_end\": %ld}}",
+            u->imu_msgs, u->seq_lost, u->imu_rejected, u->temp_msgs, u->temp_lost,
+            u->config_msgs, u->config_changes, u->truth_msgs, u->truth_unmatched,
+            u->before_config, u->after_end);
+}
+
+static void input(FILE *f, const hs_units_t *t, const hs_intake_stats_t *in,
+                  const sch_transport_stats_t *ts)
+{
+    fprintf(f,
+            "  \"input\": {\"messages\": %ld, \"malformed\": %ld, \"truncated\": %ld, "
+            "\"wrong_fingerprint\": %ld, \"bad_size\": %ld, \"bad_string\": %ld, "
+            "\"trailing_bytes\": %ld, \"other_channel\": %ld, \"unknown_unit\": %ld, "
+            "\"too_many_units\": %ld, \"bad_config\": %ld, \"control_unknown\": %ld, "
+            "\"turntable_lost\": %ld, \"log_events\": %ld, \"log_other_channels\": %ld, "
+            "\"log_resyncs\": %ld, \"log_skipped_bytes\": %lld, \"log_truncated\": %d, "
+            "\"end\": %d},\n",
+            in->messages, hs_intake_malformed(in), in->reason[-SCH_WIRE_TRUNCATED],
+            in->reason[-SCH_WIRE_FINGERPRINT], in->reason[-SCH_WIRE_BAD_SIZE],
+            in->reason[-SCH_WIRE_BAD_STRING], in->reason[-SCH_WIRE_TRAILING],
+            in->other_channel, t->unknown_unit, t->too_many_units, t->bad_config,
+            in->control_unknown, in->turntable_lost, ts->events, ts->other_channels,
+            ts->resyncs, ts->skipped_bytes, ts->truncated, in->end_all);
+}
+
+int hs_json_write(const char *path, const hs_units_t *units, const hs_intake_stats_t *in,
+                  const sch_transport_stats_t *ts)
+{
+    FILE *f = fopen(path, "w");
+    int i, first = 1;
+    if (f == NULL) {
+        return -1;
+    }
+    fputs("{\n  \"units\": [\n", f);
+    for (i = 0; i < units->n; i++) {
+        sc_result_t r;
+        if (hs_unit_result(&units->unit[i], &r) != SC_OK) {
+            continue; /* never configured: listed under "input" only */
+        }
+        fputs(first ? "" : ",\n", f);
+        unit(f, units, &units->unit[i], &r);
+        first = 0;
+    }
+    fputs(first ? "  ],\n" : "\n  ],\n", f);
+    input(f, units, in, ts);
+    fprintf(f, "  \"real\": \"%s\"\n}\n", SC_REAL_NAME);
+    return fclose(f) == 0 ? 0 : -1;
+}

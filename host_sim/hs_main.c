@@ -1,0 +1,217 @@
+/*
+ * hs_main.c - host_sim: live LCM or an LCM log -> one selfcal calibration
+ * per unit -> SELFCAL_ESTIMATE, --out JSON, --trace CSV, a report on stdout.
+ * Live and log runs share everything after the transport (sch_transport.h).
+ */
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "hs_opts.h"
+#include "hs_units.h"
+#include "hs_intake.h"
+#include "hs_estimate.h"
+#include "hs_trace.h"
+#include "hs_json.h"
+#include "hs_report.h"
+#include "hs_progress.h"
+#include "sch_channels.h"
+#include "sch_transport.h"
+
+/* Messages LCM may queue for us (its default, 30, drops samples at IMU rates). */
+#define HS_QUEUE_CAPACITY 100000
+#define HS_POLL_MS 100
+/* Kernel receive buffer asked for (udpm): about a second of a 100 Hz unit's
+ * traffic at the demo's 60x pace, where LCM's default holds ~20 ms. */
+#define HS_RECV_BUF_BYTES (4 * 1024 * 1024)
+
+typedef struct {
+    sch_transport_t *in;
+    sch_transport_t *publisher;   /* NULL: estimates are not published */
+    hs_trace_t trace;
+    long published, publish_failed;
+} hs_run_t;
+
+static volatile sig_atomic_t g_stop;
+
+static void on_signal(int sig)
+{
+    (void)sig;
+    g_stop = 1;
+}
+
+static void on_tick(void *user, hs_units_t *t, hs_unit_t *u, int64_t utime)
+{
+    hs_run_t *run = user;
+    sc_result_t r;
+    (void)t;
+    if (hs_unit_result(u, &r) != SC_OK) {
+        return;
+    }
+    if (run->publisher != NULL) {
+        if (hs_estimate_publish(run->publisher, u, &r, utime) == 0) {
+            run->published++;
+        } else {
+            run->publish_failed++;
+        }
+    }
+    hs_trace_row(&run->trace, u, &r, utime);
+}
+
+static int touch(const char *path)
+{
+    FILE *f = fopen(path, "w");
+    return f != NULL && fclose(f) == 0 ? 0 : -1;
+}
+
+static double stream_seconds(const hs_units_t *t)
+{
+    double s = 0.0;
+    int i;
+    for (i = 0; i < t->n; i++) {
+        const double d = 1e-6 * (double)(t->unit[i].last_utime - t->unit[i].first_utime);
+        s = d > s ? d : s;
+    }
+    return s;
+}
+
+/* Reads until the end; 0, or -1 on a transport error. */
+static int run_loop(hs_run_t *run, hs_intake_t *in, const hs_opts_t *o, hs_progress_t *pr)
+{
+    const int live = sch_mode(run->in) == SCH_LIVE;
+    double idle_since = hs_wall_now();
+    long n = 0;
+    while (!g_stop && !hs_intake_done(in)) {
+        const int rc = sch_poll(run->in, live ? HS_POLL_MS : 0);
+        if (rc == -1) {
+            return 0; /* end of the log */
+        }
+        if (rc == -2) {
+            return -1;
+        }
+        if (rc == 1) {
+            idle_since = live ? hs_wall_now() : idle_since;
+        } else if (o->timeout_s > 0.0 && hs_wall_now() - idle_since > o->timeout_s) {
+            fprintf(stderr, "host_sim: no message for %g s, ending\n", o->timeout_s);
+            return 0;
+        }
+        if ((++n & 1023) == 0 || rc == 0) {
+            hs_progress_update(pr, in->units, sch_progress(run->in));
+        }
+    }
+    return 0;
+}
+
+static int open_inputs(hs_run_t *run, const hs_opts_t *o, hs_intake_t *in)
+{
+    char err[1024];
+    run->in = o->live ? sch_open_live(o->url, HS_RECV_BUF_BYTES, err, sizeof err)
+                      : sch_open_log(o->log_path, 0, err, sizeof err);
+    if (run->in == NULL) {
+        fprintf(stderr, "host_sim: %s\n", err);
+        return -1;
+    }
+    if (sch_subscribe(run->in, SCH_CH_CALIBRATOR_INPUT, HS_QUEUE_CAPACITY, hs_intake_message,
+                      in) != 0) {
+        fprintf(stderr, "host_sim: cannot subscribe to the input channels\n");
+        return -1;
+    }
+    if (o->live) {
+        run->publisher = run->in;
+    } else if (o->publish) {
+        run->publisher = sch_open_live(o->publish_url, 0, err, sizeof err);
+        if (run->publisher == NULL) {
+            fprintf(stderr, "host_sim: --publish: %s\n", err);
+            return -1;
+        }
+    }
+    if (o->trace_csv != NULL && hs_trace_open(&run->trace, o->trace_csv) != 0) {
+        fprintf(stderr, "host_sim: cannot create the trace file '%s'\n", o->trace_csv);
+        return -1;
+    }
+    if (o->ready_file != NULL && touch(o->ready_file) != 0) {
+        fprintf(stderr, "host_sim: cannot create the ready file '%s'\n", o->ready_file);
+        return -1;
+    }
+    return 0;
+}
+
+/* Writes the result file and the report; 0, or -1 if a file failed. */
+static int finish(hs_run_t *run, const hs_opts_t *o, hs_units_t *units, hs_intake_t *in)
+{
+    sch_transport_stats_t ts;
+    int rc = 0;
+    sch_stats(run->in, &ts);
+    if (hs_trace_close(&run->trace) != 0) {
+        fprintf(stderr, "host_sim: writing the trace '%s' failed\n", o->trace_csv);
+        rc = -1;
+    }
+    if (o->out_json != NULL && hs_json_write(o->out_json, units, &in->st, &ts) != 0) {
+        fprintf(stderr, "host_sim: writing the result '%s' failed\n", o->out_json);
+        rc = -1;
+    }
+    if (!o->quiet) {
+        hs_report_print(stdout, units, &in->st, &ts);
+        if (run->publisher != NULL) {
+            printf("published %ld estimates on %s (%ld failed)\n", run->published,
+                   SCH_CH_ESTIMATE, run->publish_failed);
+        }
+    }
+    return rc;
+}
+
+int main(int argc, char **argv)
+{
+    hs_opts_t o;
+    hs_run_t run;
+    hs_units_t *units = malloc(sizeof *units);
+    hs_intake_t in;
+    hs_progress_t pr;
+    char err[256];
+    double wall0;
+    int rc;
+    if (units == NULL) {
+        fprintf(stderr, "host_sim: out of memory\n");
+        return 1;
+    }
+    hs_opts_default(&o);
+    rc = hs_opts_parse(argc, argv, &o, err, sizeof err);
+    if (rc != 0) {
+        if (rc < 0) {
+            fprintf(stderr, "host_sim: %s (--help lists the options)\n", err);
+        }
+        free(units);
+        return rc < 0 ? 2 : 0;
+    }
+    memset(&run, 0, sizeof run);
+    hs_units_init(units, o.grade, (int64_t)(o.tick_s * 1e6 + 0.5), on_tick, &run);
+    hs_intake_init(&in, units);
+    hs_progress_init(&pr, o.progress);
+    signal(SIGINT, on_signal);
+    signal(SIGTERM, on_signal);
+    wall0 = hs_wall_now();
+    rc = open_inputs(&run, &o, &in);
+    if (rc == 0) {
+        rc = run_loop(&run, &in, &o, &pr);
+        if (rc != 0) {
+            fprintf(stderr, "host_sim: reading from LCM failed\n");
+        }
+        hs_units_end(units, -1); /* final estimates of units still open */
+        hs_progress_done(&pr);
+        if (finish(&run, &o, units, &in) != 0) {
+            rc = -1;
+        }
+        {
+            const double wall = hs_wall_now() - wall0, sim = stream_seconds(units);
+            fprintf(stderr, "host_sim: %ld messages, %.1f s of stream in %.2f s (%.0fx real time)\n",
+                    in.st.messages, sim, wall, wall > 0.0 ? sim / wall : 0.0);
+        }
+    }
+    if (run.publisher != NULL && run.publisher != run.in) {
+        sch_close(run.publisher);
+    }
+    sch_close(run.in);
+    hs_units_free(units);
+    free(units);
+    return rc == 0 ? 0 : 1;
+}

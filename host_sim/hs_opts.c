@@ -1,0 +1,120 @@
+/* hs_opts.c - host_sim's command line (hs_opts.h). */
+#include <errno.h>
+#include <stdlib.h>
+#include <string.h>
+#include "hs_opts.h"
+
+void hs_opts_default(hs_opts_t *o)
+{
+    memset(o, 0, sizeof *o);
+    o->grade = SC_GRADE_NAV;
+    o->tick_s = 1.0;
+    o->progress = -1;
+}
+
+void hs_opts_usage(FILE *f)
+{
+    fputs("usage: host_sim (--lcm [URL] | --log FILE) [options]\n"
+          "Calibrates every unit heard (one selfcal calibration per unit_id), from live LCM\n"
+          "until control_t \"end\", or from an LCM log file as fast as possible.\n"
+          "  --lcm [URL]        live LCM (default URL: $LCM_DEFAULT_URL or LCM's default)\n"
+          "  --log FILE         an LCM log file (lcm-logger format); deterministic\n"
+          "  --grade nav|mems   a priori model (default nav); the sensor LSBs, rate,\n"
+          "                     latitude and gravity always come from imu_config_t\n"
+          "  --out FILE.json    the result (INTERFACES.md)\n"
+          "  --trace FILE.csv   estimate and sigma of every parameter, every tick\n"
+          "  --publish [URL]    with --log: publish SELFCAL_ESTIMATE on LCM too\n"
+          "  --tick S           estimate/trace period in stream time (default 1 s)\n"
+          "  --timeout S        live: give up after S s without any message (default: wait)\n"
+          "  --ready-file PATH  create PATH once listening (for scripts)\n"
+          "  --progress, --no-progress   progress line on stderr (default: if a terminal)\n"
+          "  --quiet            no report on stdout\n",
+          f);
+}
+
+static int num(const char *s, double *out)
+{
+    char *end;
+    errno = 0;
+    *out = strtod(s, &end);
+    return errno == 0 && end != s && *end == 0 ? 0 : -1;
+}
+
+/* The optional URL after --lcm / --publish. */
+static const char *optional_value(int argc, char **argv, int *i)
+{
+    if (*i + 1 < argc && strncmp(argv[*i + 1], "--", 2) != 0) {
+        return argv[++*i];
+    }
+    return NULL;
+}
+
+int hs_opts_parse(int argc, char **argv, hs_opts_t *o, char *err, size_t n)
+{
+    int i;
+    for (i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
+        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
+            hs_opts_usage(stdout);
+            return 1;
+        } else if (strcmp(a, "--lcm") == 0) {
+            o->live = 1;
+            o->url = optional_value(argc, argv, &i);
+        } else if (strcmp(a, "--publish") == 0) {
+            o->publish = 1;
+            o->publish_url = optional_value(argc, argv, &i);
+        } else if (strcmp(a, "--progress") == 0) {
+            o->progress = 1;
+        } else if (strcmp(a, "--no-progress") == 0) {
+            o->progress = 0;
+        } else if (strcmp(a, "--quiet") == 0) {
+            o->quiet = 1;
+        } else if (v == NULL) {
+            snprintf(err, n, "unknown option or missing value: %s", a);
+            return -1;
+        } else {
+            i++;
+            if (strcmp(a, "--log") == 0) {
+                o->log_path = v;
+            } else if (strcmp(a, "--out") == 0) {
+                o->out_json = v;
+            } else if (strcmp(a, "--trace") == 0) {
+                o->trace_csv = v;
+            } else if (strcmp(a, "--ready-file") == 0) {
+                o->ready_file = v;
+            } else if (strcmp(a, "--grade") == 0) {
+                if (strcmp(v, "nav") == 0) {
+                    o->grade = SC_GRADE_NAV;
+                } else if (strcmp(v, "mems") == 0) {
+                    o->grade = SC_GRADE_MEMS;
+                } else {
+                    snprintf(err, n, "--grade: nav or mems, not '%s'", v);
+                    return -1;
+                }
+            } else if (strcmp(a, "--tick") == 0) {
+                if (num(v, &o->tick_s) != 0 || !(o->tick_s >= 0.01)) {
+                    snprintf(err, n, "--tick: a period >= 0.01 s");
+                    return -1;
+                }
+            } else if (strcmp(a, "--timeout") == 0) {
+                if (num(v, &o->timeout_s) != 0 || !(o->timeout_s >= 0.0)) {
+                    snprintf(err, n, "--timeout: seconds >= 0");
+                    return -1;
+                }
+            } else {
+                snprintf(err, n, "unknown option: %s", a);
+                return -1;
+            }
+        }
+    }
+    if (o->live == (o->log_path != NULL)) {
+        snprintf(err, n, "give exactly one of --lcm [URL] and --log FILE");
+        return -1;
+    }
+    if (o->publish && o->live) {
+        snprintf(err, n, "--publish is for --log (live runs publish on their own LCM)");
+        return -1;
+    }
+    return 0;
+}

@@ -1,0 +1,34 @@
+/*
+ * hs_opts.h - host_sim's command line (INTERFACES.md "Programs").
+ */
+#ifndef HS_OPTS_H
+#define HS_OPTS_H
+
+#include <stddef.h>
+#include <stdio.h>
+#include "sc_params.h"
+
+typedef struct {
+    int live;                 /* --lcm [URL] */
+    const char *url;
+    const char *log_path;     /* --log FILE */
+    sc_grade_t grade;         /* a priori model (default nav) */
+    const char *out_json;     /* --out FILE.json */
+    const char *trace_csv;    /* --trace FILE.csv */
+    int publish;              /* --log: also publish SELFCAL_ESTIMATE on LCM */
+    const char *publish_url;
+    double tick_s;            /* estimate / trace period of stream time (1 s) */
+    double timeout_s;         /* live: end after this long without a message (0: never) */
+    const char *ready_file;   /* created once subscribed (for scripts) */
+    int progress;             /* -1 auto (terminal), 0, 1 */
+    int quiet;                /* no report on stdout */
+} hs_opts_t;
+
+void hs_opts_default(hs_opts_t *o);
+
+/* 0: run; 1: help printed; -1: error (reason in err). */
+int hs_opts_parse(int argc, char **argv, hs_opts_t *o, char *err, size_t n);
+
+void hs_opts_usage(FILE *f);
+
+#endif /* HS_OPTS_H */

@@ -1,0 +1,266 @@
+/* hs_units.c - one calibration per unit (hs_units.h). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "hs_units.h"
+
+void hs_units_init(hs_units_t *t, sc_grade_t grade, int64_t tick_period_us, hs_tick_fn tick,
+                   void *user)
+{
+    memset(t, 0, sizeof *t);
+    t->grade = grade;
+    t->tick_period_us = tick_period_us;
+    t->tick = tick;
+    t->tick_user = user;
+}
+
+void hs_units_free(hs_units_t *t)
+{
+    int i;
+    for (i = 0; i < t->n; i++) {
+        free(t->unit[i].cal);
+    }
+    memset(t, 0, sizeof *t);
+}
+
+/* The unit with this id, created (in unit_id order) if there is room. */
+static hs_unit_t *unit_of(hs_units_t *t, int32_t id, int create)
+{
+    int i = 0;
+    while (i < t->n && t->unit[i].unit_id < id) {
+        i++;
+    }
+    if (i < t->n && t->unit[i].unit_id == id) {
+        return &t->unit[i];
+    }
+    if (!create) {
+        return NULL;
+    }
+    if (t->n >= HS_MAX_UNITS) {
+        t->too_many_units++;
+        return NULL;
+    }
+    memmove(&t->unit[i + 1], &t->unit[i], (size_t)(t->n - i) * sizeof t->unit[0]);
+    memset(&t->unit[i], 0, sizeof t->unit[i]);
+    t->unit[i].unit_id = id;
+    t->n++;
+    return &t->unit[i];
+}
+
+static void stream_of(const selfcal_imu_config_t *m, hs_stream_cfg_t *s)
+{
+    s->sample_rate_hz = m->sample_rate_hz;
+    s->dtheta_lsb = m->dtheta_lsb;
+    s->dv_lsb = m->dv_lsb;
+    s->temp_lsb = m->temp_lsb;
+    s->latitude = m->latitude;
+    s->gravity = m->gravity;
+}
+
+static int finite_positive(double v)
+{
+    return isfinite(v) && v > 0.0;
+}
+
+static int start_calibration(hs_units_t *t, hs_unit_t *u, const hs_stream_cfg_t *s)
+{
+    sc_config_t c;
+    /* the library checks its configuration too; NaN and infinities are
+     * refused here, before the conversion to sc_real_t */
+    if (!finite_positive(s->sample_rate_hz) || !finite_positive(s->dtheta_lsb) ||
+        !finite_positive(s->dv_lsb) || !finite_positive(s->temp_lsb) ||
+        !isfinite(s->latitude) || !isfinite(s->gravity) ||
+        sc_config_default(&c, t->grade) != SC_OK) {
+        return -1;
+    }
+    /* the stream's own description (INTERFACES.md: never from flags) */
+    c.sample_rate_hz = (sc_real_t)s->sample_rate_hz;
+    c.dtheta_lsb = (sc_real_t)s->dtheta_lsb;
+    c.dtheta_lsb_lo = (sc_real_t)(s->dtheta_lsb - (double)c.dtheta_lsb);
+    c.dv_lsb = (sc_real_t)s->dv_lsb;
+    c.temp_lsb_c = (sc_real_t)s->temp_lsb;
+    c.latitude_rad = (sc_real_t)s->latitude;
+    c.gravity = (sc_real_t)s->gravity;
+    u->cal = malloc(sizeof *u->cal);
+    if (u->cal == NULL || sc_init(u->cal, &c) != SC_OK) {
+        free(u->cal);
+        u->cal = NULL;
+        return -1;
+    }
+    return 0;
+}
+
+void hs_units_config(hs_units_t *t, const selfcal_imu_config_t *m)
+{
+    hs_unit_t *u = unit_of(t, m->unit_id, 1);
+    hs_stream_cfg_t s;
+    if (u == NULL) {
+        return;
+    }
+    u->config_msgs++;
+    stream_of(m, &s);
+    if (u->configured) {
+        if (memcmp(&s, &u->stream, sizeof s) != 0) {
+            u->config_changes++;
+        }
+        return;
+    }
+    if (start_calibration(t, u, &s) != 0) {
+        t->bad_config++;
+        return;
+    }
+    u->configured = 1;
+    u->stream = s;
+    strncpy(u->name, m->name != NULL ? m->name : "", HS_NAME_MAX - 1);
+    u->name[HS_NAME_MAX - 1] = 0;
+}
+
+/* Counts the samples missing between two seq numbers. */
+static void seq_gap(int *have, int32_t *last, int32_t seq, long *lost)
+{
+    if (*have && seq > *last + 1) {
+        *lost += (long)seq - (long)*last - 1;
+    }
+    if (!*have || seq > *last) {
+        *last = seq;
+    }
+    *have = 1;
+}
+
+/* A configured, running unit for a data message, or NULL (counted). Data
+ * never creates a unit: a flood of foreign unit_ids cannot take the slots. */
+static hs_unit_t *data_unit(hs_units_t *t, int32_t id)
+{
+    hs_unit_t *u = unit_of(t, id, 0);
+    if (u == NULL) {
+        t->unknown_unit++;
+        return NULL;
+    }
+    if (u->ended) {
+        u->after_end++;
+        return NULL;
+    }
+    if (!u->configured) {
+        u->before_config++;
+        return NULL;
+    }
+    return u;
+}
+
+void hs_units_imu(hs_units_t *t, const selfcal_imu_raw_t *m)
+{
+    hs_unit_t *u = data_unit(t, m->unit_id);
+    if (u == NULL) {
+        return;
+    }
+    if (u->imu_msgs == 0) {
+        u->first_utime = m->utime;
+        u->next_tick = m->utime + t->tick_period_us;
+    }
+    u->imu_msgs++;
+    u->last_utime = m->utime;
+    seq_gap(&u->have_seq, &u->last_seq, m->seq, &u->seq_lost);
+    if (sc_push_imu(u->cal, m->utime, m->seq, m->dtheta, m->dv, (uint32_t)m->status) ==
+        SC_E_REJECTED) {
+        u->imu_rejected++;
+    }
+    if (sc_pending(u->cal)) {
+        (void)sc_step(u->cal);
+    }
+    if (m->utime >= u->next_tick) {
+        /* one tick per period of stream time, whatever the gaps */
+        while (u->next_tick <= m->utime) {
+            u->next_tick += t->tick_period_us;
+        }
+        if (t->tick != NULL) {
+            t->tick(t->tick_user, t, u, m->utime);
+        }
+    }
+}
+
+void hs_units_temperature(hs_units_t *t, const selfcal_temperature_t *m)
+{
+    hs_unit_t *u = data_unit(t, m->unit_id);
+    int16_t counts[6];
+    int i;
+    if (u == NULL) {
+        return;
+    }
+    u->temp_msgs++;
+    seq_gap(&u->have_tseq, &u->last_tseq, m->seq, &u->temp_lost);
+    for (i = 0; i < 3; i++) {
+        counts[i] = m->accel[i];
+        counts[3 + i] = m->gyro[i];
+    }
+    if (sc_push_temperature(u->cal, m->utime, counts, (uint32_t)m->status) == SC_E_REJECTED) {
+        u->temp_rejected++;
+    }
+}
+
+void hs_units_truth(hs_units_t *t, const selfcal_params_t *m)
+{
+    hs_unit_t *u = unit_of(t, m->unit_id, 0); /* repeated every second: wait for the config */
+    int i;
+    if (u == NULL) {
+        t->unknown_unit++;
+        return;
+    }
+    u->truth_msgs++;
+    u->have_truth = 1;
+    u->truth_t_ref = m->t_ref;
+    u->truth_unmatched = 0;
+    for (i = 0; i < m->n; i++) {
+        const int k = sc_state_index(m->names[i]) - SC_N_NAV;
+        if (k >= 0 && k < SC_N_PARAMS) {
+            u->truth[k] = m->values[i];
+            u->has_truth[k] = 1;
+        } else {
+            u->truth_unmatched++;
+        }
+    }
+}
+
+static void end_unit(hs_units_t *t, hs_unit_t *u)
+{
+    if (u->ended) {
+        return;
+    }
+    u->ended = 1;
+    if (t->tick != NULL && u->configured) {
+        t->tick(t->tick_user, t, u, u->last_utime);
+    }
+}
+
+void hs_units_end(hs_units_t *t, int32_t unit_id)
+{
+    int i;
+    for (i = 0; i < t->n; i++) {
+        if (unit_id == -1 || t->unit[i].unit_id == unit_id) {
+            end_unit(t, &t->unit[i]);
+        }
+    }
+}
+
+int hs_units_all_ended(const hs_units_t *t)
+{
+    int i;
+    for (i = 0; i < t->n; i++) {
+        if (!t->unit[i].ended) {
+            return 0;
+        }
+    }
+    return t->n > 0;
+}
+
+sc_status_t hs_unit_result(const hs_unit_t *u, sc_result_t *r)
+{
+    if (!u->configured || u->cal == NULL) {
+        return SC_E_STATE;
+    }
+    return sc_get_result(u->cal, r);
+}
+
+uint32_t hs_rejected_samples(const sc_counters_t *c)
+{
+    return c->rej_status + c->rej_duplicate + c->rej_order + c->rej_range;
+}

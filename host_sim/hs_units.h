@@ -1,0 +1,91 @@
+/*
+ * hs_units.h - the units host_sim calibrates: one sc_calib_t per unit_id
+ * heard (up to HS_MAX_UNITS), configured from the unit's own imu_config_t
+ * (LSBs, rate, latitude, gravity: never from flags), fed with its samples in
+ * order, and the truth when a generator publishes it. Lost samples are
+ * detected from seq here as well as counted by the library.
+ */
+#ifndef HS_UNITS_H
+#define HS_UNITS_H
+
+#include <stdint.h>
+#include "sc_calib.h"
+#include "selfcal_imu_config_t.h"
+#include "selfcal_imu_raw_t.h"
+#include "selfcal_temperature_t.h"
+#include "selfcal_params_t.h"
+
+#ifndef HS_MAX_UNITS
+#define HS_MAX_UNITS 8
+#endif
+#define HS_NAME_MAX 128
+
+typedef struct {
+    double sample_rate_hz, dtheta_lsb, dv_lsb, temp_lsb, latitude, gravity;
+} hs_stream_cfg_t;
+
+typedef struct {
+    int32_t unit_id;
+    int configured;                 /* calibrator initialised */
+    char name[HS_NAME_MAX];         /* imu_config_t.name */
+    hs_stream_cfg_t stream;         /* the imu_config_t it was configured with */
+    sc_calib_t *cal;                /* NULL until configured */
+    /* truth (SELFCAL_TRUTH), mapped onto the library's parameters by name */
+    int have_truth;
+    double truth_t_ref;
+    double truth[SC_N_PARAMS];
+    int has_truth[SC_N_PARAMS];
+    int truth_unmatched;            /* truth names the library does not estimate */
+    /* intake */
+    long imu_msgs, temp_msgs, config_msgs, truth_msgs;
+    long config_changes;            /* imu_config_t differing from the first (ignored) */
+    long seq_lost, temp_lost;       /* gaps in seq */
+    long imu_rejected;              /* sc_push_imu said SC_E_REJECTED */
+    long temp_rejected;
+    long before_config;             /* data while not configured (its imu_config_t refused) */
+    long after_end;                 /* data after the unit's end (ignored) */
+    int have_seq, have_tseq;
+    int32_t last_seq, last_tseq;
+    int64_t first_utime, last_utime;
+    int64_t next_tick;
+    int ended;
+} hs_unit_t;
+
+struct hs_units;
+/* Called when a unit's stream time passes a multiple of the tick period
+ * (from its first sample) and once when it ends. */
+typedef void (*hs_tick_fn)(void *user, struct hs_units *t, hs_unit_t *u, int64_t utime);
+
+typedef struct hs_units {
+    hs_unit_t unit[HS_MAX_UNITS];   /* sorted by unit_id */
+    int n;
+    sc_grade_t grade;               /* a priori model of every unit */
+    int64_t tick_period_us;
+    hs_tick_fn tick;
+    void *tick_user;
+    long too_many_units;            /* imu_config_t of units beyond HS_MAX_UNITS */
+    long unknown_unit;              /* data or truth of a unit_id never configured (ignored) */
+    long bad_config;                /* imu_config_t the library refused */
+} hs_units_t;
+
+void hs_units_init(hs_units_t *t, sc_grade_t grade, int64_t tick_period_us, hs_tick_fn tick,
+                   void *user);
+void hs_units_free(hs_units_t *t);
+
+void hs_units_config(hs_units_t *t, const selfcal_imu_config_t *m);
+void hs_units_imu(hs_units_t *t, const selfcal_imu_raw_t *m);
+void hs_units_temperature(hs_units_t *t, const selfcal_temperature_t *m);
+void hs_units_truth(hs_units_t *t, const selfcal_params_t *m);
+
+/* control_t "end": unit_id -1 ends every unit. Each unit ends once (a final
+ * tick); later data of an ended unit is ignored. */
+void hs_units_end(hs_units_t *t, int32_t unit_id);
+int hs_units_all_ended(const hs_units_t *t);
+
+/* The unit's result (sc_get_result); SC_E_STATE if not configured. */
+sc_status_t hs_unit_result(const hs_unit_t *u, sc_result_t *r);
+
+/* Samples rejected by the library (status, duplicates, order, range). */
+uint32_t hs_rejected_samples(const sc_counters_t *c);
+
+#endif /* HS_UNITS_H */
