@@ -132,6 +132,8 @@ size: lib
 EXTRA_TEST_BIN :=
 include host_sim/host.mk
 include port/cortex-m4/target.mk
+-include tools/covan/covan.mk
+-include tests/reliability/reliability.mk
 
 install: lib
 	install -d $(DESTDIR)$(PREFIX)/include/selfcal $(DESTDIR)$(PREFIX)/lib/pkgconfig

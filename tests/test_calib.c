@@ -229,6 +229,34 @@ static void test_faults_are_counted_and_the_result_stays_consistent(void **state
     assert_true(worst < 4.5);
 }
 
+/* A unit whose temperature sensors are all dead cannot have its temperature
+ * terms modelled: no estimate is taken (no false confidence), and every
+ * cycle is counted. */
+static void test_dead_temperature_sensors_give_no_false_confidence(void **state)
+{
+    sc_sim_config_t s;
+    sc_config_t c;
+    double worst = 1.0;
+    int i;
+    (void)state;
+    setup_run(SC_GRADE_NAV, 0, 4, &s, &c);
+    s.temp_dead_mask = 0x3Fu;
+    s.temp_dead_from = 0.0;
+    assert_int_equal(run_sim(&s, &c, &g_out), 0);
+    assert_true(g_out.res.counters.cycles > 20000);
+    assert_int_equal(g_out.res.counters.no_temperature, g_out.res.counters.cycles);
+    assert_int_equal(g_out.res.counters.meas_used, 0);
+    for (i = 0; i < SC_N_PARAMS; i++) {
+        const double r = g_out.sigma0[i] / g_out.sigma[i];
+        if (r > worst) {
+            worst = r;
+        }
+    }
+    printf("    all temperature channels dead: %u cycles propagated only, largest sigma0/sigma %.4f\n",
+           g_out.res.counters.no_temperature, worst);
+    assert_true(worst < 1.0001);
+}
+
 /* Checkpoint mid-run, restore into wiped memory, continue: the result is
  * the uninterrupted run's, bit for bit. */
 static void test_checkpoint_resume_is_bit_exact(void **state)
@@ -471,6 +499,7 @@ int main(void)
         cmocka_unit_test(test_checkpoint_corrupted_or_truncated_is_refused),
         cmocka_unit_test(test_bad_samples_rejected_and_counted),
         cmocka_unit_test(test_faults_are_counted_and_the_result_stays_consistent),
+        cmocka_unit_test(test_dead_temperature_sensors_give_no_false_confidence),
         cmocka_unit_test(test_degenerate_profiles_do_not_separate_bias_tdot),
         cmocka_unit_test(test_heading_uncertainty_of_gyrocompassing_keeps_gyro_biases_consistent),
         cmocka_unit_test(test_float_and_double_agree_with_golden),

@@ -117,7 +117,7 @@ typedef struct {
     uint32_t meas_deferred;     /* |f| - g components left out while second order (see sc_step) */
     uint32_t numeric_errors;    /* filter operations refused (health) */
     uint32_t temp_substituted;  /* cycles where a temperature channel was substituted */
-    uint32_t no_temperature;    /* cycles run without any valid temperature */
+    uint32_t no_temperature;    /* cycles without any valid temperature: propagated only */
 } sc_counters_t;
 
 typedef enum {
@@ -174,6 +174,7 @@ typedef struct {
     sc_model_temps_t temps;
     int32_t temps_substituted;
     int32_t temps_missing;
+    int32_t temps_missing_latched;
     sc_model_acc_t acc;
     /* the latched interval, waiting for sc_step */
     int32_t pending;

@@ -104,7 +104,8 @@ sc_status_t sc_init(sc_calib_t *c, const sc_config_t *cfg)
         || !(cfg->gravity > SC_R(1.0)) || !(cfg->gravity < SC_R(20.0))
         || !(sc_fabs(cfg->latitude_rad) <= SC_R(1.5707964))
         || cfg->filter_period_us < 1000 || cfg->align_s < 1 || cfg->max_bridge < 0
-        || !(cfg->gate_chi2 >= SC_R(0.0)) || !sc_isfinite(cfg->t_ref_c)) {
+        || !(cfg->gate_chi2 >= SC_R(0.0)) || !sc_isfinite(cfg->t_ref_c)
+        || !(cfg->temp_lsb_c > SC_R(0.0))) {
         return SC_E_ARG;
     }
     for (i = 0; i < NS; i++) {
@@ -141,7 +142,12 @@ sc_status_t sc_init(sc_calib_t *c, const sc_config_t *cfg)
     if (st != SC_OK) {
         return st;
     }
-    st = sc_thermal_init(&c->thermal, &cfg->thermal);
+    {
+        /* the stream's temperature LSB (imu_config_t) is the one that counts */
+        sc_thermal_config_t tc = cfg->thermal;
+        tc.lsb_c = cfg->temp_lsb_c;
+        st = sc_thermal_init(&c->thermal, &tc);
+    }
     if (st != SC_OK) {
         return st;
     }
@@ -395,6 +401,7 @@ static void maybe_close_interval(sc_calib_t *c, int64_t t_us)
     c->u_hat_latched[0] = c->u_hat[0];
     c->u_hat_latched[1] = c->u_hat[1];
     c->u_hat_latched[2] = c->u_hat[2];
+    c->temps_missing_latched = c->temps_missing;
     if (c->temps_missing) {
         c->cnt.no_temperature++;
     } else if (c->temps_substituted) {
@@ -659,6 +666,12 @@ sc_status_t sc_step(sc_calib_t *c)
                 c->cnt.meas_deferred++;
             }
         }
+    }
+    if (c->temps_missing_latched) {
+        /* without a valid temperature and rate the temperature terms cannot
+         * be modelled: the interval only propagates (counted at the latch as
+         * no_temperature), so no estimate is taken from it */
+        nmeas = 0;
     }
     for (i = 0; i < nmeas; i++) {
         st = sc_ud_bierman_update(&c->ud, c->x, &o->H[i * NS], o->z[i],
