@@ -219,44 +219,65 @@ void sc_model_acc_reset(sc_model_acc_t *a)
 void sc_model_acc_sample(sc_model_acc_t *a, const sc_real_t C[9],
                          const sc_real_t dtheta[3], const sc_real_t dv[3], sc_real_t dt_s)
 {
+    /* Everything read once into locals: the sums are stores into *a, which
+     * the compiler must otherwise assume may alias C, dtheta and dv. */
     const sc_real_t tau = a->T + SC_R(0.5) * dt_s; /* sample midpoint */
+    const sc_real_t dtt = dt_s * tau;
+    sc_real_t c[9], w[3], wt[3], f[3];
     int l, j, r;
     for (r = 0; r < 9; r++) {
-        a->G0[r] += C[r] * dt_s;
-        a->G0t[r] += C[r] * dt_s * tau;
+        c[r] = C[r];
+    }
+    for (j = 0; j < 3; j++) {
+        w[j] = dtheta[j];
+        wt[j] = dtheta[j] * tau;
+        f[j] = dv[j];
+    }
+    for (r = 0; r < 9; r++) {
+        a->G0[r] += c[r] * dt_s;
+        a->G0t[r] += c[r] * dtt;
     }
     for (l = 0; l < 3; l++) {
+        const sc_real_t c0 = c[l], c1 = c[3 + l], c2 = c[6 + l]; /* column l of C' */
         for (j = 0; j < 3; j++) {
             sc_real_t *g1 = &a->G1[3 * (3 * l + j)];
             sc_real_t *g1t = &a->G1t[3 * (3 * l + j)];
             sc_real_t *a1 = &a->A1[3 * (3 * l + j)];
-            const sc_real_t wj = dtheta[j], fj = dv[j], wjt = dtheta[j] * tau;
-            for (r = 0; r < 3; r++) {
-                const sc_real_t crl = C[3 * r + l];
-                g1[r] += crl * wj;
-                g1t[r] += crl * wjt;
-                a1[r] += crl * fj;
+            g1[0] += c0 * w[j];
+            g1[1] += c1 * w[j];
+            g1[2] += c2 * w[j];
+            g1t[0] += c0 * wt[j];
+            g1t[1] += c1 * wt[j];
+            g1t[2] += c2 * wt[j];
+            a1[0] += c0 * f[j];
+            a1[1] += c1 * f[j];
+            a1[2] += c2 * f[j];
 #if SC_WITH_GSENS
-                a->A1t[3 * (3 * l + j) + r] += crl * fj * tau;
-#endif
+            {
+                sc_real_t *a1t = &a->A1t[3 * (3 * l + j)];
+                const sc_real_t ft = f[j] * tau;
+                a1t[0] += c0 * ft;
+                a1t[1] += c1 * ft;
+                a1t[2] += c2 * ft;
             }
+#endif
         }
     }
 #if SC_WITH_LEVER
     {
         /* L += C' ([dw x] + [w x]^2 dt), column by column: C' applied to
          * the lever effect of each unit lever e_j */
-        sc_real_t w[3], dw[3], e[3], le[3], ce[3];
+        sc_real_t wr[3], dw[3], e[3], le[3], ce[3];
         int jj;
         for (r = 0; r < 3; r++) {
-            w[r] = dtheta[r] / dt_s;
-            dw[r] = w[r] - a->w_prev[r];
-            a->w_prev[r] = w[r];
+            wr[r] = w[r] / dt_s;
+            dw[r] = wr[r] - a->w_prev[r];
+            a->w_prev[r] = wr[r];
         }
         for (jj = 0; jj < 3; jj++) {
             e[0] = e[1] = e[2] = SC_R(0.0);
             e[jj] = SC_R(1.0);
-            lever_effect(w, dw, dt_s, e, le);
+            lever_effect(wr, dw, dt_s, e, le);
             sc_mat3_mul_vec(C, le, ce);
             for (r = 0; r < 3; r++) {
                 a->L[3 * r + jj] += ce[r];
