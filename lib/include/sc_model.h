@@ -38,6 +38,7 @@ typedef struct {
     sc_real_t Ma[9], Ea[9];  /* the same for the accelerometers */
     sc_real_t bg[3];         /* total gyro bias, rad/s (incl. temperature terms) */
     sc_real_t ba[3];         /* total accelerometer bias, m/s^2 */
+    sc_real_t mbg[3], mba[3];/* Mg bg, Ma ba: the per-sample bias terms / dt */
 #if SC_WITH_GSENS
     sc_real_t Gs[9];         /* g-sensitivity, rad/s per m/s^2 */
 #endif

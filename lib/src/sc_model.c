@@ -88,6 +88,8 @@ sc_status_t sc_model_comp(const sc_real_t p[SC_N_STATES], const sc_model_temps_t
     /* E = M - I = -A M, formed directly so that float keeps its digits */
     sc_mat3_mul(Ag, out->Mg, out->Eg);
     sc_mat3_mul(Aa, out->Ma, out->Ea);
+    sc_mat3_mul_vec(out->Mg, out->bg, out->mbg);
+    sc_mat3_mul_vec(out->Ma, out->ba, out->mba);
     for (i = 0; i < 9; i++) {
         out->Eg[i] = -out->Eg[i];
         out->Ea[i] = -out->Ea[i];
@@ -129,15 +131,11 @@ static void lever_effect(const sc_real_t w[3], const sc_real_t dw[3], sc_real_t 
 void sc_model_comp_rate(const sc_comp_t *c, const sc_real_t dtheta_raw[3], sc_real_t dt_s,
                         sc_real_t w[3])
 {
-    sc_real_t e[3], m[3], b[3];
+    sc_real_t e[3];
     int i;
-    for (i = 0; i < 3; i++) {
-        b[i] = c->bg[i] * dt_s;
-    }
     sc_mat3_mul_vec(c->Eg, dtheta_raw, e);
-    sc_mat3_mul_vec(c->Mg, b, m);
     for (i = 0; i < 3; i++) {
-        w[i] = (dtheta_raw[i] + e[i] - m[i]) / dt_s;
+        w[i] = (dtheta_raw[i] + e[i]) / dt_s - c->mbg[i];
     }
 }
 
@@ -145,38 +143,31 @@ void sc_model_correction(const sc_comp_t *c, const sc_real_t dtheta_raw[3],
                          const sc_real_t dv_raw[3], sc_real_t dt_s, sc_real_t w_prev[3],
                          sc_real_t corr_dtheta[3], sc_real_t corr_dv[3])
 {
-    sc_real_t e[3], m[3], b[3];
+    sc_real_t e[3];
     int i;
-    /* dv^ = Ma (dv' - ba dt) = dv' + Ea dv' - Ma ba dt (lever effect below) */
-    for (i = 0; i < 3; i++) {
-        b[i] = c->ba[i] * dt_s;
-    }
+    /* dv^ = Ma (dv' - ba dt) = dv' + Ea dv' - (Ma ba) dt (lever effect below) */
     sc_mat3_mul_vec(c->Ea, dv_raw, e);
-    sc_mat3_mul_vec(c->Ma, b, m);
     for (i = 0; i < 3; i++) {
-        corr_dv[i] = e[i] - m[i];
+        corr_dv[i] = e[i] - c->mba[i] * dt_s;
     }
-    /* dtheta^ = Mg (dtheta' - bg dt - Gs dv^) */
+    /* dtheta^ = Mg (dtheta' - bg dt - Gs dv^) = dtheta' + Eg dtheta' - (Mg bg) dt - Mg Gs dv^ */
+    sc_mat3_mul_vec(c->Eg, dtheta_raw, e);
     for (i = 0; i < 3; i++) {
-        b[i] = c->bg[i] * dt_s;
+        corr_dtheta[i] = e[i] - c->mbg[i] * dt_s;
     }
 #if SC_WITH_GSENS
     {
-        sc_real_t dvc[3], g[3];
+        sc_real_t dvc[3], g[3], m[3];
         for (i = 0; i < 3; i++) {
             dvc[i] = dv_raw[i] + corr_dv[i];
         }
         sc_mat3_mul_vec(c->Gs, dvc, g);
+        sc_mat3_mul_vec(c->Mg, g, m);
         for (i = 0; i < 3; i++) {
-            b[i] += g[i];
+            corr_dtheta[i] -= m[i];
         }
     }
 #endif
-    sc_mat3_mul_vec(c->Eg, dtheta_raw, e);
-    sc_mat3_mul_vec(c->Mg, b, m);
-    for (i = 0; i < 3; i++) {
-        corr_dtheta[i] = e[i] - m[i];
-    }
 #if SC_WITH_LEVER
     /* the estimated lever effect, with the compensated rate (g-sensitivity
      * aside), in the same discrete form as the sums of sc_model_acc_sample.
