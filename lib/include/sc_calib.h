@@ -19,11 +19,14 @@
  *     // at the end (or at any time):
  *     sc_get_result(&cal, &result);           // estimates, sigmas, counters
  *
- * Timing: sc_push_imu does intake, compensation, strapdown and the model's
- * sums (bounded, ~1,500 instructions on a Cortex-M4F). Every filter_period_us
- * an interval is closed and latched; sc_step then does the filter cycle
- * (time update, three measurement updates, feedback; bounded, a few tens of
- * thousands of instructions). If the caller is late and the latch is still
+ * Timing (instructions, Cortex-M4F float32 -O2 under QEMU, 41 states;
+ * `make target-bench` reprints them): sc_push_imu does intake, compensation,
+ * strapdown and the model's sums, about 1,900 per sample; the sample that
+ * closes an interval (every filter_period_us) also latches it and applies
+ * the feedback, about 10,000; a sample after a short gap bridges up to
+ * max_bridge (5) missing samples, so at most about 6x that. sc_step does the
+ * filter cycle (rows, structured time update, three measurement updates),
+ * about 75,000 (66,000 at -Os). sc_push_temperature about 900. If the caller is late and the latch is still
  * full when the next interval would close, the open interval simply grows
  * (no data is lost; the late cycle is counted).
  *
