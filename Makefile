@@ -56,7 +56,7 @@ TEST_BIN := $(patsubst tests/%.c,$(BUILD)/tests/%,$(TEST_SRC))
 BENCH_SRC := $(wildcard bench/bench_*.c)
 BENCH_BIN := $(patsubst bench/%.c,$(BUILD)/bench/%,$(BENCH_SRC))
 
-.PHONY: all lib tests test bench size demo target target-test target-check target-size target-bench install clean help prereqs report golden
+.PHONY: valgrind all lib tests test bench size demo target target-test target-check target-size target-bench install clean help prereqs report golden
 
 all: lib tests
 
@@ -114,6 +114,15 @@ $(BUILD)/bench/report_accuracy: bench/report_accuracy.c $(TEST_SUPPORT_OBJ) $(LI
 	$(CC) $(CPPFLAGS_LIB) -Itests/support -Itools/sim $(RELAXED) $(CFLAGS_COMMON) $< $(TEST_SUPPORT_OBJ) $(LIB_A) \
 	    $(LDFLAGS_COMMON) -lm -o $@
 
+# The library's suites under valgrind (memcheck); the end-to-end suites take
+# minutes there, so VALGRIND_SUITES selects (default: all but test_calib).
+VALGRIND_SUITES ?= $(filter-out $(BUILD)/tests/test_calib,$(TEST_BIN))
+valgrind: prereqs
+	@$(MAKE) --no-print-directory tests
+	@s=0; for t in $(VALGRIND_SUITES); do \
+	    valgrind -q --error-exitcode=9 $$t >/dev/null 2>$$t.vg || { echo "valgrind: $$t failed (see $$t.vg)"; s=1; }; \
+	done; [ $$s -eq 0 ] && echo "valgrind: $(words $(VALGRIND_SUITES)) suites clean"; exit $$s
+
 # Rewrites tests/golden/ from the double build (review the diff: it is the
 # change indicator of every numerical change).
 golden:
@@ -155,6 +164,9 @@ help:
 	@echo "  make size         text/data/bss of libselfcal.a; then target-size"
 	@echo "  make report       accuracy table of one simulated run (GRADE= MODE= SEED= PROFILE=)"
 	@echo "  make golden       rewrite tests/golden/ from the double build (change indicator)"
+	@echo "  make valgrind     the library suites under valgrind memcheck (VALGRIND_SUITES=...)"
+	@echo "  make covan        covariance analysis tool; make paper reruns docs/PAPER.md"
+	@echo "  make fuzz         libFuzzer harnesses (FUZZ_SECONDS=); make cppcheck; make soak"
 	@echo "  make target       Cortex-M4F float32 libselfcal.a, test and bench firmware (build/target)"
 	@echo "  make target-test  target-check, then unit/storage/e2e tests under qemu-system-arm"
 	@echo "  make target-check no soft double, heap or stdio in the target library (also as linked)"

@@ -118,10 +118,12 @@ void hs_units_config(hs_units_t *t, const selfcal_imu_config_t *m)
 /* Counts the samples missing between two seq numbers. */
 static void seq_gap(int *have, int32_t *last, int32_t seq, long *lost)
 {
-    if (*have && seq > *last + 1) {
-        *lost += (long)seq - (long)*last - 1;
+    /* modular difference, as the library's sc_push_imu: no overflow, wraps */
+    const int32_t d = (int32_t)((uint32_t)seq - (uint32_t)*last);
+    if (*have && d > 1) {
+        *lost += (long)d - 1;
     }
-    if (!*have || seq > *last) {
+    if (!*have || d > 0) {
         *last = seq;
     }
     *have = 1;

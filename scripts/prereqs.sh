@@ -5,7 +5,8 @@
 set -eu
 
 PKGS="liblcm-dev liblcm-bin libcmocka-dev gcc-arm-none-eabi libnewlib-arm-none-eabi
-qemu-system-arm valgrind gnuplot-nox make gcc iproute2"
+qemu-system-arm valgrind gnuplot-nox make gcc iproute2
+clang libclang-rt-14-dev cppcheck"
 PKGS="$PKGS $*"
 
 missing=""

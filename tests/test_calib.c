@@ -299,6 +299,13 @@ static void test_checkpoint_corrupted_or_truncated_is_refused(void **state)
     buf[0] ^= 0x01;
     assert_int_equal(((uint8_t *)&c2)[100], 0x5A);
     assert_int_equal(sc_checkpoint_load(&c2, buf, n), SC_OK);
+    /* intact (CRC right) but unhealthy: a non-positive D is refused */
+    c1.ud.d[3] = (sc_real_t)-1.0;
+    assert_int_equal(sc_checkpoint_save(&c1, buf, n, &len), SC_OK);
+    assert_int_equal(sc_checkpoint_load(&c2, buf, n), SC_E_FORMAT);
+    c1.ud.d[3] = (sc_real_t)NAN;
+    assert_int_equal(sc_checkpoint_save(&c1, buf, n, &len), SC_OK);
+    assert_int_equal(sc_checkpoint_load(&c2, buf, n), SC_E_FORMAT);
     free(buf);
 }
 

@@ -56,6 +56,12 @@
 #define SC_IMU_ACC_SAT 0x2u
 #define SC_IMU_FAULT 0x4u
 
+/* Largest sc_config_t.max_bridge: bridging is done inside one sc_push_imu,
+ * so it bounds that call's work (each bridged sample costs one sample). */
+#ifndef SC_MAX_BRIDGE
+#define SC_MAX_BRIDGE 50
+#endif
+
 /* Parameter groups (bit mask of sc_config_t.groups). A group that is not
  * estimated is held at its configured value (zero by default). */
 #define SC_GROUP_ACC_BIAS 0x001u
@@ -240,8 +246,9 @@ sc_status_t sc_compensate(const sc_coeffs_t *k, const sc_real_t dtheta_lsb,
 size_t sc_checkpoint_size(void);
 /* Writes sc_checkpoint_size() bytes; SC_E_ARG if cap is smaller. */
 sc_status_t sc_checkpoint_save(const sc_calib_t *c, uint8_t *buf, size_t cap, size_t *len);
-/* SC_E_FORMAT (wrong magic, version, size or build), SC_E_CRC (corrupted);
- * c is untouched on error. */
+/* SC_E_FORMAT (wrong magic, version, size or build, or an intact record of
+ * an unhealthy filter: wrong dimension, unknown phase, D not positive, a
+ * non-finite estimate), SC_E_CRC (corrupted); c is untouched on error. */
 sc_status_t sc_checkpoint_load(sc_calib_t *c, const uint8_t *buf, size_t len);
 
 #endif /* SC_CALIB_H */

@@ -14,6 +14,7 @@
  * subtracts delta. The mean stays small (it is the not-yet-applied part),
  * the bookkeeping is exact whatever the caller's timing.
  */
+#include <stddef.h>
 #include <string.h>
 #include "sc_calib.h"
 #include "sc_math.h"
@@ -104,6 +105,8 @@ sc_status_t sc_init(sc_calib_t *c, const sc_config_t *cfg)
         || !(cfg->gravity > SC_R(1.0)) || !(cfg->gravity < SC_R(20.0))
         || !(sc_fabs(cfg->latitude_rad) <= SC_R(1.5707964))
         || cfg->filter_period_us < 1000 || cfg->align_s < 1 || cfg->max_bridge < 0
+        || cfg->max_bridge > SC_MAX_BRIDGE || !sc_isfinite(cfg->dtheta_lsb)
+        || !sc_isfinite(cfg->dv_lsb) || !sc_isfinite(cfg->temp_lsb_c)
         || !(cfg->gate_chi2 >= SC_R(0.0)) || !sc_isfinite(cfg->t_ref_c)
         || !(cfg->temp_lsb_c > SC_R(0.0))) {
         return SC_E_ARG;
@@ -484,6 +487,9 @@ sc_status_t sc_push_imu(sc_calib_t *c, int64_t utime_us, int32_t seq,
         }
         if (dseq < 0 || utime_us <= c->last_utime_us) {
             c->cnt.rej_order++;
+            if (dseq > 0) {
+                c->rej_since_good++; /* its slot is rejected, not lost */
+            }
             return SC_E_REJECTED;
         }
     }
@@ -517,7 +523,7 @@ sc_status_t sc_push_imu(sc_calib_t *c, int64_t utime_us, int32_t seq,
         /* lost: never arrived; the rejected ones are counted as such */
         c->cnt.lost += (uint32_t)(missing > c->rej_since_good ? missing - c->rej_since_good : 0);
         if (missing <= c->cfg.max_bridge
-            && since <= (int64_t)(dseq + 1) * c->nominal_dt_us) {
+            && since <= ((int64_t)dseq + 1) * c->nominal_dt_us) {
             bridge(c, missing, dtheta_counts, dv_counts);
         } else if (c->phase == SC_PHASE_RUNNING) {
             realign(c);
@@ -804,6 +810,49 @@ static uint32_t crc32_update(uint32_t crc, const uint8_t *p, size_t n)
     return crc;
 }
 
+/* A checkpoint whose CRC is right must still describe a healthy filter:
+ * right dimension, known phase and flags, D positive and finite, estimates
+ * finite (a record written by a broken or foreign build is refused). The
+ * buffer may be unaligned for sc_calib_t: fields are read with memcpy. */
+static int checkpoint_sane(const sc_calib_t *p)
+{
+    const uint8_t *b = (const uint8_t *)(const void *)p;
+    sc_real_t v;
+    int32_t i32;
+    int n, i;
+    memcpy(&n, b + offsetof(sc_calib_t, ud) + offsetof(sc_ud_t, n), sizeof n);
+    if (n != SC_N_STATES) {
+        return 0;
+    }
+    memcpy(&i32, b + offsetof(sc_calib_t, pending), sizeof i32);
+    if (i32 != 0 && i32 != 1) {
+        return 0;
+    }
+    {
+        sc_phase_t ph;
+        memcpy(&ph, b + offsetof(sc_calib_t, phase), sizeof ph);
+        if (ph != SC_PHASE_WAIT_STATIC && ph != SC_PHASE_RUNNING) {
+            return 0;
+        }
+    }
+    for (i = 0; i < SC_N_STATES; i++) {
+        memcpy(&v, b + offsetof(sc_calib_t, ud) + offsetof(sc_ud_t, d) + (size_t)i * sizeof v,
+               sizeof v);
+        if (!sc_isfinite(v) || !(v > SC_R(0.0))) {
+            return 0;
+        }
+        memcpy(&v, b + offsetof(sc_calib_t, p) + (size_t)i * sizeof v, sizeof v);
+        if (!sc_isfinite(v)) {
+            return 0;
+        }
+        memcpy(&v, b + offsetof(sc_calib_t, x) + (size_t)i * sizeof v, sizeof v);
+        if (!sc_isfinite(v)) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
 size_t sc_checkpoint_size(void)
 {
     return sizeof(ck_header_t) + sizeof(sc_calib_t);
@@ -851,6 +900,9 @@ sc_status_t sc_checkpoint_load(sc_calib_t *c, const uint8_t *buf, size_t len)
                         buf + sizeof h, sizeof(sc_calib_t));
     if (crc != want) {
         return SC_E_CRC;
+    }
+    if (!checkpoint_sane((const sc_calib_t *)(const void *)(buf + sizeof h))) {
+        return SC_E_FORMAT; /* intact but not a state this library could be in */
     }
     memcpy(c, buf + sizeof h, sizeof *c);
     return SC_OK;

@@ -13,6 +13,7 @@
  *    quaternion update and renormalisation, and the float start attitude
  *    q_start = E(t) q_in for the samples that follow.
  */
+#include <string.h>
 #include "sc_strapdown.h"
 #include "sc_math.h"
 
@@ -331,6 +332,7 @@ sc_status_t sc_strapdown_init(sc_strapdown_t *sd, const sc_strapdown_config_t *c
         sc_fabs(cfg->latitude_rad) > SC_R(1.5707963267948966)) {
         return SC_E_ARG;
     }
+    memset(&s, 0, sizeof s); /* padding too: the state is copied and checkpointed whole */
     for (i = 0; i < 4; i++) {
         q[i] = q0[i];
     }

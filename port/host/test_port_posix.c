@@ -124,7 +124,7 @@ static void test_store_survives_reopen(void **state)
         static uint8_t scratch[sizeof(sc_calib_t) + 64];
         static sc_calib_t d;
         sc_store_cfg_t ck;
-        assert_int_equal(sc_port_store_config(&ck, &s, 16384, (uint32_t)sc_checkpoint_size()),
+        assert_int_equal(sc_port_store_config(&ck, &s, 16384, (uint32_t)sc_checkpoint_size() + 64),
                          SC_PORT_OK);
         assert_true(ck.slot_addr[1] + ck.slot_size <= geom.size);
         assert_int_equal(sc_store_save_checkpoint(&ck, &c, scratch, sizeof scratch), SC_OK);

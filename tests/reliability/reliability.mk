@@ -1,0 +1,129 @@
+# tests/reliability/reliability.mk - reliability: fuzz corpus replay and the
+# bad-input matrix (CMocka suites run by `make test`), libFuzzer runs
+# (`make fuzz`), static analysis (`make cppcheck`) and the float32 soak
+# (`make soak`). Included by the top-level Makefile after host_sim/host.mk
+# (uses BUILD, CC, RELAXED, CPPFLAGS_LIB, CFLAGS_COMMON, LDFLAGS_COMMON, LIB_A,
+# TEST_SUPPORT_OBJ, and host.mk's HOST_* / HS_OBJ / PORT_HOST_OBJ /
+# LCMGEN_OBJ). See docs/RELIABILITY.md.
+#
+#   make fuzz [FUZZ_SECONDS=15]  each libFuzzer harness for FUZZ_SECONDS (clang)
+#   make cppcheck                cppcheck + MISRA addon over lib/ (fails on errors)
+#   make soak [SOAK_HOURS=3]     float32 vs double soak, nav and mems (slow)
+
+REL_B := $(BUILD)/reliability
+REL_CPPFLAGS := $(CPPFLAGS_LIB) -Itests/support -Itools/sim -Ifuzz
+REL_FUZZ := intake checkpoint wire
+
+.PHONY: fuzz cppcheck soak
+
+$(REL_B):
+	mkdir -p $@
+
+# ---- the corpus replay (plain compiler, -DFUZZ_REPLAY) ----------------------
+$(REL_B)/replay_intake.o: fuzz/fuzz_intake.c fuzz/fuzz_common.h $(wildcard lib/include/*.h) | $(REL_B)
+	$(CC) $(CPPFLAGS_LIB) -Ifuzz $(RELAXED) $(CFLAGS_COMMON) -DFUZZ_REPLAY \
+	    -DFUZZ_ENTRY=fuzz_intake_one -c $< -o $@
+$(REL_B)/replay_checkpoint.o: fuzz/fuzz_checkpoint.c fuzz/fuzz_common.h $(wildcard lib/include/*.h) | $(REL_B)
+	$(CC) $(CPPFLAGS_LIB) -Ifuzz $(RELAXED) $(CFLAGS_COMMON) -DFUZZ_REPLAY \
+	    -DFUZZ_ENTRY=fuzz_checkpoint_one -c $< -o $@
+$(REL_B)/replay_wire.o: fuzz/fuzz_wire.c fuzz/fuzz_common.h $(LCMGEN_DIR)/.stamp | $(REL_B)
+	$(CC) $(HOST_CPPFLAGS) -Ifuzz $(RELAXED) -D_POSIX_C_SOURCE=200809L $(CFLAGS_COMMON) \
+	    -DFUZZ_REPLAY -DFUZZ_ENTRY=fuzz_wire_one -c $< -o $@
+
+REL_REPLAY_OBJ := $(patsubst %,$(REL_B)/replay_%.o,$(REL_FUZZ))
+
+$(REL_B)/test_rel_corpus: tests/reliability/test_rel_corpus.c $(REL_REPLAY_OBJ) $(HS_OBJ) \
+                          $(PORT_HOST_OBJ) $(LCMGEN_OBJ) $(LIB_A) | $(REL_B)
+	$(CC) $(REL_CPPFLAGS) $(RELAXED) -D_POSIX_C_SOURCE=200809L -DREL_SAN=$(SAN) $(CFLAGS_COMMON) $< \
+	    $(REL_REPLAY_OBJ) $(HS_OBJ) $(PORT_HOST_OBJ) $(LCMGEN_OBJ) $(LIB_A) \
+	    $(LDFLAGS_COMMON) -lcmocka -llcm -lm -o $@
+
+# ---- the bad-input matrix ---------------------------------------------------
+$(REL_B)/test_rel_matrix: tests/reliability/test_rel_matrix.c $(TEST_SUPPORT_OBJ) $(LIB_A) \
+                          $(wildcard tests/support/*.h) | $(REL_B)
+	$(CC) $(REL_CPPFLAGS) $(RELAXED) $(CFLAGS_COMMON) $< $(TEST_SUPPORT_OBJ) $(LIB_A) \
+	    $(LDFLAGS_COMMON) -lcmocka -lm -o $@
+
+EXTRA_TEST_BIN += $(REL_B)/test_rel_corpus $(REL_B)/test_rel_matrix
+
+# ---- libFuzzer (clang) ------------------------------------------------------
+FUZZ_CC ?= clang
+FUZZ_SECONDS ?= 15
+FUZZ_B := build/fuzz
+FUZZ_FLAGS := -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
+FUZZ_LIB_SRC := $(wildcard lib/src/*.c)
+FUZZ_HOST_SRC := $(filter-out host_sim/hs_main.c,$(wildcard host_sim/*.c)) \
+                 $(wildcard port/host/sch_*.c)
+
+$(FUZZ_B)/fuzz_intake: fuzz/fuzz_intake.c fuzz/fuzz_common.h $(FUZZ_LIB_SRC)
+	@mkdir -p $(FUZZ_B)
+	$(FUZZ_CC) $(FUZZ_FLAGS) -Ilib/include -DSC_REAL_DOUBLE=1 -Ifuzz $< $(FUZZ_LIB_SRC) -lm -o $@
+$(FUZZ_B)/fuzz_checkpoint: fuzz/fuzz_checkpoint.c fuzz/fuzz_common.h $(FUZZ_LIB_SRC)
+	@mkdir -p $(FUZZ_B)
+	$(FUZZ_CC) $(FUZZ_FLAGS) -Ilib/include -DSC_REAL_DOUBLE=1 -Ifuzz $< $(FUZZ_LIB_SRC) -lm -o $@
+$(FUZZ_B)/fuzz_checkpoint_semantic: fuzz/fuzz_checkpoint.c fuzz/fuzz_common.h $(FUZZ_LIB_SRC)
+	@mkdir -p $(FUZZ_B)
+	$(FUZZ_CC) $(FUZZ_FLAGS) -DFUZZ_CK_SEMANTIC -Ilib/include -DSC_REAL_DOUBLE=1 -Ifuzz $< \
+	    $(FUZZ_LIB_SRC) -lm -o $@
+$(FUZZ_B)/fuzz_wire: fuzz/fuzz_wire.c fuzz/fuzz_common.h $(FUZZ_LIB_SRC) $(FUZZ_HOST_SRC) \
+                     $(LCMGEN_DIR)/.stamp
+	@mkdir -p $(FUZZ_B)
+	$(FUZZ_CC) $(FUZZ_FLAGS) -std=c99 -D_POSIX_C_SOURCE=200809L -Ilib/include -DSC_REAL_DOUBLE=1 \
+	    -Ifuzz -Iport/host -Ihost_sim -Itools/sim -isystem $(LCMGEN_DIR) $< $(FUZZ_LIB_SRC) \
+	    $(FUZZ_HOST_SRC) $(LCMGEN_C) -llcm -lm -o $@
+
+# Each harness runs FUZZ_SECONDS on a scratch copy of its committed corpus
+# (new inputs go to build/fuzz/corpus-<h>, never into fuzz/corpus); a crash
+# is saved as build/fuzz/crash-<h>-* and fails the target. Prints the
+# executions per harness and the total.
+fuzz: prereqs
+	@if ! command -v $(FUZZ_CC) >/dev/null 2>&1; then \
+	    echo "make fuzz: $(FUZZ_CC) not found (Debian package clang); skipped"; exit 0; fi; \
+	$(MAKE) --no-print-directory $(patsubst %,$(FUZZ_B)/fuzz_%,$(REL_FUZZ)) || exit 1; \
+	total=0; st=0; \
+	for h in $(REL_FUZZ); do \
+	    mkdir -p $(FUZZ_B)/corpus-$$h; \
+	    log=$(FUZZ_B)/fuzz-$$h.log; \
+	    $(FUZZ_B)/fuzz_$$h -max_total_time=$(FUZZ_SECONDS) -print_final_stats=1 \
+	        -artifact_prefix=$(FUZZ_B)/crash-$$h- -max_len=8192 \
+	        $(FUZZ_B)/corpus-$$h fuzz/corpus/$$h >$$log 2>&1 || st=1; \
+	    n=$$(sed -n 's/^stat::number_of_executed_units: *//p' $$log | tail -1); \
+	    echo "fuzz_$$h: $${n:-0} executions in $(FUZZ_SECONDS) s, $$(grep -c 'Test unit written' $$log) crash(es)"; \
+	    grep -m1 'runtime error\|ERROR: \|invariant violated' $$log | sed 's/^/    /'; \
+	    total=$$((total + $${n:-0})); \
+	done; \
+	echo "fuzz: $$total executions in total"; \
+	[ $$st -eq 0 ] || { echo "fuzz: crash(es), see $(FUZZ_B)/fuzz-*.log and $(FUZZ_B)/crash-*"; exit 1; }
+
+# ---- cppcheck over lib/ -----------------------------------------------------
+# Errors (any `error` severity finding) fail; warnings/style are listed;
+# the MISRA C:2012 addon findings are counted (advisory: docs/RELIABILITY.md
+# holds the deviation list), never fail the target.
+CPPCHECK ?= cppcheck
+CPPCHECK_FLAGS := --std=c99 -Ilib/include -DSC_REAL_DOUBLE=1 --inline-suppr \
+    --template='{file}:{line}: {severity}: {id}: {message}'
+cppcheck:
+	@command -v $(CPPCHECK) >/dev/null 2>&1 || { echo "make cppcheck: cppcheck not installed"; exit 1; }
+	@mkdir -p $(BUILD)/cppcheck
+	@$(CPPCHECK) $(CPPCHECK_FLAGS) --enable=warning,style,performance,portability \
+	    lib/src 2>$(BUILD)/cppcheck/findings.txt >/dev/null; \
+	cat $(BUILD)/cppcheck/findings.txt; \
+	e=$$(grep -c ': error: ' $(BUILD)/cppcheck/findings.txt); \
+	w=$$(grep -c ': \(warning\|style\|performance\|portability\): ' $(BUILD)/cppcheck/findings.txt); \
+	$(CPPCHECK) $(CPPCHECK_FLAGS) --addon=misra lib/src 2>$(BUILD)/cppcheck/misra.txt >/dev/null; \
+	m=$$(grep -c 'misra-c2012-' $(BUILD)/cppcheck/misra.txt); \
+	echo "cppcheck lib/: $$e errors, $$w warning/style/performance/portability"; \
+	echo "MISRA C:2012 (addon): $$m findings by rule:"; \
+	sed -n 's/.*\(misra-c2012-[0-9.]*\).*/\1/p' $(BUILD)/cppcheck/misra.txt | sort | uniq -c | sort -rn; \
+	[ $$e -eq 0 ]
+
+# ---- float32 soak -----------------------------------------------------------
+SOAK_HOURS ?= 3
+soak:
+	@$(MAKE) --no-print-directory SC_REAL=double build/double/reliability/soak_run
+	@$(MAKE) --no-print-directory SC_REAL=float build/float/reliability/soak_run
+	@bash tests/reliability/soak.sh $(SOAK_HOURS)
+
+$(REL_B)/soak_run: tests/reliability/soak_run.c $(TEST_SUPPORT_OBJ) $(LIB_A) | $(REL_B)
+	$(CC) $(REL_CPPFLAGS) $(RELAXED) $(CFLAGS_COMMON) $< $(TEST_SUPPORT_OBJ) $(LIB_A) \
+	    $(LDFLAGS_COMMON) -lm -o $@

@@ -1,0 +1,742 @@
+/* test_rel_matrix.c - the bad-input matrix (docs/RELIABILITY.md): every row
+ * injects one fault, through the library API directly (rows A*) or through
+ * the truth simulator's fault hooks on a short calibration plan (rows S*),
+ * and asserts its defined outcome: rejected and counted, degraded but
+ * consistent, or refused; never a crash, never a non-positive D, never a
+ * non-finite estimate, and no false confidence. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <cmocka.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "run_sim.h"
+
+/* ---------------------------------------------------------------- health */
+
+static void assert_healthy(const sc_calib_t *c)
+{
+    sc_real_t var[SC_UD_NMAX];
+    static sc_result_t r;
+    int i;
+    assert_int_equal(c->ud.n, SC_N_STATES);
+    assert_int_equal(sc_ud_variances(&c->ud, var), SC_OK);
+    for (i = 0; i < c->ud.n; i++) {
+        assert_true(isfinite((double)c->ud.d[i]) && c->ud.d[i] > 0);
+        assert_true(isfinite((double)var[i]) && var[i] > 0);
+    }
+    assert_int_equal(sc_get_result(c, &r), SC_OK);
+    for (i = 0; i < SC_N_PARAMS; i++) {
+        assert_true(isfinite((double)r.value[i]));
+        assert_true(isfinite((double)r.sigma[i]) && r.sigma[i] > 0);
+        /* no estimate can be more confident than its a priori was */
+        assert_true(r.sigma[i] <= r.sigma0[i] * (sc_real_t)1.0001);
+    }
+}
+
+/* ----------------------------------------------- rows A: the API directly */
+
+typedef struct {
+    sc_calib_t c;
+    int64_t t;
+    int32_t seq;
+    int32_t th[3], dv[3];
+    int16_t temp[6];
+    uint32_t tmask;
+    uint32_t rng;
+} api_t;
+
+static api_t A;
+
+static void api_start(void)
+{
+    sc_config_t cfg;
+    int i;
+    memset(&A, 0, sizeof A);
+    assert_int_equal(sc_config_default(&cfg, SC_GRADE_NAV), SC_OK);
+    assert_int_equal(sc_init(&A.c, &cfg), SC_OK);
+    A.t = 1000000;
+    A.dv[2] = 98155; /* 1 g over 10 ms at 1e-6 m/s per count */
+    A.th[1] = 4;     /* about the Earth rate's north part, counts per 10 ms */
+    A.th[2] = 6;
+    for (i = 0; i < 6; i++) {
+        A.temp[i] = 25 * 256;
+    }
+    A.rng = 12345u;
+}
+
+static sc_status_t api_push(int64_t t, int32_t seq, const int32_t th[3], const int32_t dv[3],
+                            uint32_t st)
+{
+    const sc_status_t s = sc_push_imu(&A.c, t, seq, th, dv, st);
+    if (sc_pending(&A.c)) {
+        assert_int_equal(sc_step(&A.c), SC_OK);
+    }
+    return s;
+}
+
+/* n good samples at 100 Hz, a temperature (dithered by one count, as a real
+ * sensor's noise does) every 10th */
+static void api_run(int n)
+{
+    int k, i;
+    for (k = 0; k < n; k++) {
+        A.t += 10000;
+        A.seq++;
+        assert_int_equal(api_push(A.t, A.seq, A.th, A.dv, 0u), SC_OK);
+        if (A.seq % 10 == 0) {
+            int16_t tc[6];
+            for (i = 0; i < 6; i++) {
+                A.rng = A.rng * 1664525u + 1013904223u;
+                tc[i] = (int16_t)(A.temp[i] + (int16_t)((A.rng >> 30) & 1u));
+            }
+            assert_int_equal(sc_push_temperature(&A.c, A.t, tc, A.tmask), SC_OK);
+        }
+    }
+}
+
+static const sc_counters_t *api_cnt(void)
+{
+    return &A.c.cnt;
+}
+
+/* the unit aligned and calibrating: 15 s static */
+static void api_running(void)
+{
+    api_start();
+    api_run(1500);
+    assert_int_equal(A.c.phase, SC_PHASE_RUNNING);
+}
+
+static void test_A01_lost_single_sample_is_bridged_and_counted(void **state)
+{
+    (void)state;
+    api_running();
+    A.seq++;
+    A.t += 10000; /* one sample never arrives */
+    api_run(100);
+    assert_int_equal(api_cnt()->lost, 1);
+    assert_int_equal(api_cnt()->bridged, 1);
+    assert_int_equal(api_cnt()->realignments, 0);
+    assert_healthy(&A.c);
+}
+
+static void test_A02_lost_burst_within_max_bridge_is_bridged(void **state)
+{
+    (void)state;
+    api_running();
+    A.seq += 5;
+    A.t += 50000; /* max_bridge = 5 */
+    api_run(100);
+    assert_int_equal(api_cnt()->lost, 5);
+    assert_int_equal(api_cnt()->bridged, 5);
+    assert_int_equal(api_cnt()->realignments, 0);
+    assert_healthy(&A.c);
+}
+
+static void test_A03_lost_burst_beyond_max_bridge_realigns(void **state)
+{
+    (void)state;
+    api_running();
+    A.seq += 50;
+    A.t += 500000;
+    api_run(1500); /* static again: re-aligns */
+    assert_int_equal(api_cnt()->lost, 50);
+    assert_int_equal(api_cnt()->bridged, 0);
+    assert_int_equal(api_cnt()->realignments, 1);
+    assert_int_equal(A.c.phase, SC_PHASE_RUNNING);
+    assert_healthy(&A.c);
+}
+
+static void test_A04_repeated_sample_is_rejected(void **state)
+{
+    (void)state;
+    api_running();
+    assert_int_equal(api_push(A.t, A.seq, A.th, A.dv, 0u), SC_E_REJECTED);
+    assert_int_equal(api_push(A.t + 10000, A.seq, A.th, A.dv, 0u), SC_E_REJECTED);
+    api_run(100);
+    assert_int_equal(api_cnt()->rej_duplicate, 2);
+    assert_int_equal(api_cnt()->lost, 0);
+    assert_int_equal(api_cnt()->bridged, 0);
+    assert_healthy(&A.c);
+}
+
+/* The early one bridges the late one's slot (counted lost: it had not
+ * arrived); the late one is then rejected as out of order. Both counted. */
+static void test_A05_reordered_pair_late_one_rejected_gap_bridged(void **state)
+{
+    (void)state;
+    api_running();
+    assert_int_equal(api_push(A.t + 20000, A.seq + 2, A.th, A.dv, 0u), SC_OK);
+    assert_int_equal(api_push(A.t + 10000, A.seq + 1, A.th, A.dv, 0u), SC_E_REJECTED);
+    A.t += 20000;
+    A.seq += 2;
+    api_run(100);
+    assert_int_equal(api_cnt()->lost, 1);
+    assert_int_equal(api_cnt()->bridged, 1);
+    assert_int_equal(api_cnt()->rej_order, 1);
+    assert_healthy(&A.c);
+}
+
+/* utime going backward (seq +1): rejected as out of order; the next good
+ * sample bridges its slot. Note (finding F2): the slot is counted in both
+ * rej_order and lost. */
+static void test_A06_utime_backward_is_rejected(void **state)
+{
+    (void)state;
+    api_running();
+    assert_int_equal(api_push(A.t - 5000, A.seq + 1, A.th, A.dv, 0u), SC_E_REJECTED);
+    A.seq++;
+    A.t += 10000;
+    api_run(100);
+    assert_int_equal(api_cnt()->rej_order, 1);
+    assert_int_equal(api_cnt()->bridged, 1);
+    assert_int_equal(api_cnt()->lost, 0); /* F2 fixed: rejected, not lost */
+    assert_healthy(&A.c);
+}
+
+/* utime jumps 5 s forward with seq + 1: the sample is used with the nominal
+ * period, counted as a time anomaly; the stream continues on the new clock. */
+static void test_A07_time_jump_forward_uses_nominal_dt(void **state)
+{
+    double d0;
+    (void)state;
+    api_running();
+    d0 = (double)A.c.duration_s;
+    A.t += 5000000;
+    api_run(100);
+    assert_int_equal(api_cnt()->time_anomalies, 1);
+    assert_int_equal(api_cnt()->lost, 0);
+    assert_int_equal(api_cnt()->realignments, 0);
+    /* 100 samples integrated over 1 s, not 6 s */
+    assert_true(fabs((double)A.c.duration_s - d0 - 1.0) < 2e-3); /* float: summed per sample */
+    assert_healthy(&A.c);
+}
+
+/* The clock stalls for 20 samples (utime constant, seq advances): every
+ * stalled sample is rejected as out of order; when it moves again the gap
+ * (20 > max_bridge) forces a re-alignment. F2: counted lost as well. */
+static void test_A08_stalled_clock_rejects_then_realigns(void **state)
+{
+    int k;
+    (void)state;
+    api_running();
+    for (k = 1; k <= 20; k++) {
+        assert_int_equal(api_push(A.t, A.seq + k, A.th, A.dv, 0u), SC_E_REJECTED);
+    }
+    A.seq += 20;
+    A.t += 200000;
+    api_run(1500);
+    assert_int_equal(api_cnt()->rej_order, 20);
+    assert_int_equal(api_cnt()->lost, 0); /* F2 fixed: rejected, not lost */
+    assert_int_equal(api_cnt()->realignments, 1);
+    assert_int_equal(A.c.phase, SC_PHASE_RUNNING);
+    assert_healthy(&A.c);
+}
+
+/* The clock runs fast: 50 steps of 4 ms (outside [0.5, 1.5] x nominal):
+ * every one is a time anomaly, integrated with the nominal period. */
+static void test_A09_slow_clock_is_a_counted_time_anomaly(void **state)
+{
+    int k;
+    (void)state;
+    api_running();
+    for (k = 0; k < 50; k++) {
+        A.t += 4000;
+        A.seq++;
+        assert_int_equal(api_push(A.t, A.seq, A.th, A.dv, 0u), SC_OK);
+    }
+    api_run(100);
+    assert_int_equal(api_cnt()->time_anomalies, 50);
+    assert_int_equal(api_cnt()->realignments, 0);
+    assert_healthy(&A.c);
+}
+
+static void test_A10_saturation_and_fault_flags_are_rejected_and_bridged(void **state)
+{
+    static const uint32_t st[3] = {SC_IMU_GYRO_SAT, SC_IMU_ACC_SAT, SC_IMU_FAULT};
+    int k;
+    (void)state;
+    api_running();
+    for (k = 0; k < 3; k++) {
+        A.t += 10000;
+        A.seq++;
+        assert_int_equal(api_push(A.t, A.seq, A.th, A.dv, st[k]), SC_E_REJECTED);
+    }
+    /* unknown status bits are not faults */
+    A.t += 10000;
+    A.seq++;
+    assert_int_equal(api_push(A.t, A.seq, A.th, A.dv, 0x80u), SC_OK);
+    api_run(100);
+    assert_int_equal(api_cnt()->rej_status, 3);
+    assert_int_equal(api_cnt()->bridged, 3);
+    assert_int_equal(api_cnt()->lost, 0);
+    assert_healthy(&A.c);
+}
+
+static void test_A11_int32_extreme_counts_are_rejected(void **state)
+{
+    static const int32_t ext[4] = {INT32_MAX, INT32_MIN, INT32_MAX - 1, INT32_MIN + 1};
+    int k, ax;
+    (void)state;
+    api_running();
+    for (k = 0; k < 4; k++) {
+        for (ax = 0; ax < 6; ax++) {
+            int32_t th[3] = {A.th[0], A.th[1], A.th[2]}, dv[3] = {A.dv[0], A.dv[1], A.dv[2]};
+            if (ax < 3) {
+                th[ax] = ext[k];
+            } else {
+                dv[ax - 3] = ext[k];
+            }
+            A.t += 10000;
+            A.seq++;
+            assert_int_equal(api_push(A.t, A.seq, th, dv, 0u), SC_E_REJECTED);
+            /* one good sample after each: bridges one */
+            A.t += 10000;
+            A.seq++;
+            assert_int_equal(api_push(A.t, A.seq, A.th, A.dv, 0u), SC_OK);
+        }
+    }
+    api_run(100);
+    assert_int_equal(api_cnt()->rej_range, 24);
+    assert_int_equal(api_cnt()->bridged, 24);
+    assert_int_equal(api_cnt()->lost, 0);
+    assert_healthy(&A.c);
+}
+
+static void test_A12_null_arguments_are_refused(void **state)
+{
+    static sc_result_t r;
+    const int16_t tc[6] = {0};
+    (void)state;
+    api_running();
+    assert_int_equal(sc_push_imu(NULL, A.t, A.seq, A.th, A.dv, 0u), SC_E_ARG);
+    assert_int_equal(sc_push_imu(&A.c, A.t + 10000, A.seq + 1, NULL, A.dv, 0u), SC_E_ARG);
+    assert_int_equal(sc_push_imu(&A.c, A.t + 10000, A.seq + 1, A.th, NULL, 0u), SC_E_ARG);
+    assert_int_equal(sc_push_temperature(NULL, A.t, tc, 0u), SC_E_ARG);
+    assert_int_equal(sc_push_temperature(&A.c, A.t, NULL, 0u), SC_E_ARG);
+    assert_int_equal(sc_step(NULL), SC_E_ARG);
+    assert_int_equal(sc_get_result(NULL, &r), SC_E_ARG);
+    assert_int_equal(sc_get_result(&A.c, NULL), SC_E_ARG);
+    assert_int_equal(sc_checkpoint_load(&A.c, NULL, 0), SC_E_ARG);
+    api_run(10);
+    assert_healthy(&A.c);
+}
+
+/* A dead temperature channel (invalid bit): its samples are rejected
+ * (thermal.rej_flagged) and the channel substituted (temp_substituted). */
+static void test_A13_dead_temperature_channel_is_substituted(void **state)
+{
+    static sc_result_t r;
+    (void)state;
+    api_running();
+    A.tmask = 1u << 4; /* gyro y */
+    api_run(600);
+    assert_int_equal(sc_get_result(&A.c, &r), SC_OK);
+    printf("    dead: rej_flagged %u temp_substituted %u\n", r.thermal.rej_flagged, r.counters.temp_substituted);
+    assert_int_equal(r.thermal.rej_flagged, 60);
+    assert_true(r.counters.temp_substituted >= 35); /* 39 of 60 cycles: from gap_us = 2 s on */
+    assert_int_equal(r.counters.no_temperature, 0);
+    assert_healthy(&A.c);
+}
+
+/* Out of range / full-scale temperature counts: rejected (rej_absurd),
+ * substituted. 150 C is above max_c (130), -32768 and 32767 are the
+ * sensor's error codes. */
+static void test_A14_out_of_range_temperature_is_rejected(void **state)
+{
+    static sc_result_t r;
+    (void)state;
+    api_running();
+    A.temp[0] = (int16_t)(150 * 256);
+    A.temp[3] = INT16_MIN;
+    A.temp[5] = INT16_MAX;
+    api_run(600);
+    assert_int_equal(sc_get_result(&A.c, &r), SC_OK);
+    printf("    range: rej_absurd %u temp_substituted %u\n", r.thermal.rej_absurd, r.counters.temp_substituted);
+    assert_int_equal(r.thermal.rej_absurd, 3 * 60);
+    assert_true(r.counters.temp_substituted >= 35); /* 39 of 60 cycles: from gap_us = 2 s on */
+    assert_healthy(&A.c);
+}
+
+/* A stuck channel (count frozen): declared stuck, its samples rejected and
+ * the channel substituted until it moves. */
+static void test_A15_stuck_temperature_channel_is_detected(void **state)
+{
+    static sc_result_t r;
+    int k, i;
+    (void)state;
+    api_running();
+    for (k = 0; k < 1500; k++) {
+        A.t += 10000;
+        A.seq++;
+        assert_int_equal(api_push(A.t, A.seq, A.th, A.dv, 0u), SC_OK);
+        if (A.seq % 10 == 0) {
+            int16_t tc[6];
+            for (i = 0; i < 6; i++) {
+                A.rng = A.rng * 1664525u + 1013904223u;
+                tc[i] = (int16_t)(A.temp[i] + (int16_t)((A.rng >> 30) & 1u));
+            }
+            tc[1] = 6400; /* accel y frozen */
+            assert_int_equal(sc_push_temperature(&A.c, A.t, tc, 0u), SC_OK);
+        }
+    }
+    assert_int_equal(sc_get_result(&A.c, &r), SC_OK);
+    printf("    stuck: stuck_events %u rej_stuck %u temp_substituted %u\n", r.thermal.stuck_events,
+           r.thermal.rej_stuck, r.counters.temp_substituted);
+    assert_true(r.thermal.stuck_events >= 1);
+    assert_true(r.thermal.rej_stuck > 0);
+    assert_true(r.counters.temp_substituted > 0);
+    assert_healthy(&A.c);
+}
+
+/* Temperature messages with a utime going backward or repeated: rejected
+ * whole (thermal.rej_time). */
+static void test_A16_temperature_time_backward_is_rejected(void **state)
+{
+    static sc_result_t r;
+    (void)state;
+    api_running();
+    assert_int_equal(sc_push_temperature(&A.c, A.t - 100000, A.temp, 0u), SC_E_REJECTED);
+    assert_int_equal(sc_push_temperature(&A.c, A.t, A.temp, 0u), SC_E_REJECTED);
+    api_run(10);
+    assert_int_equal(sc_get_result(&A.c, &r), SC_OK);
+    assert_int_equal(r.thermal.rej_time, 2);
+    assert_healthy(&A.c);
+}
+
+/* ------------------------------------- rows S: the simulator, a short plan */
+
+static run_sim_out_t g_out;
+
+/* about 9.5 min: 60 s static, x/y/z cycles of 2 x 60 s rotations, tumbles */
+static void short_plan(sc_sim_config_t *s, sc_config_t *c, uint64_t seed)
+{
+    sc_sim_plan_opts_t po;
+    sc_sim_config_default(s);
+    s->seed = seed;
+    sc_sim_plan_opts_default(&po);
+    po.t_initial = 60.0;
+    po.t_pause = 10.0;
+    po.t_rotate = 60.0;
+    po.t_remount = 30.0;
+    assert_int_equal(sc_sim_plan_three_cycles(s, &po), SC_OK);
+    sc_config_default(c, SC_GRADE_NAV);
+}
+
+/* worst |error| / sigma over all parameters; every sigma > 0, finite */
+static double worst_ratio(const run_sim_out_t *o)
+{
+    double w = 0.0;
+    int i;
+    for (i = 0; i < SC_N_PARAMS; i++) {
+        const double r = fabs(o->err[i] / o->sigma[i]);
+        assert_true(isfinite(r) && o->sigma[i] > 0.0);
+        assert_true(o->sigma[i] <= o->sigma0[i] * 1.0001);
+        if (r > w) {
+            w = r;
+        }
+    }
+    return w;
+}
+
+/* parameters whose sigma shrank at least 3x */
+static int n_learned(const run_sim_out_t *o)
+{
+    int i, n = 0;
+    for (i = 0; i < SC_N_PARAMS; i++) {
+        n += o->sigma0[i] / o->sigma[i] >= 3.0;
+    }
+    return n;
+}
+
+static int g_clean_learned;
+
+static void test_S01_clean_short_plan_reference(void **state)
+{
+    sc_sim_config_t s;
+    sc_config_t c;
+    double w;
+    (void)state;
+    short_plan(&s, &c, 31);
+    assert_int_equal(run_sim(&s, &c, &g_out), 0);
+    w = worst_ratio(&g_out);
+    g_clean_learned = n_learned(&g_out);
+    printf("    clean: worst |err|/sigma %.2f, %d of %d parameters learned (sigma0/sigma >= 3)\n",
+           w, g_clean_learned, SC_N_PARAMS);
+    assert_int_equal(g_out.res.phase, SC_PHASE_RUNNING);
+    assert_int_equal(g_out.res.counters.numeric_errors, 0);
+    assert_true(w < 4.5);
+}
+
+/* random single losses, 1 %: bridged, counted, consistent */
+static void test_S02_random_loss_is_bridged_and_consistent(void **state)
+{
+    sc_sim_config_t s;
+    sc_config_t c;
+    double w;
+    const sc_counters_t *k = &g_out.res.counters;
+    (void)state;
+    short_plan(&s, &c, 31);
+    s.imu_drop_prob = 0.01;
+    assert_int_equal(run_sim(&s, &c, &g_out), 0);
+    w = worst_ratio(&g_out);
+    printf("    1%% loss: lost %u bridged %u realign %u, worst |err|/sigma %.2f\n", k->lost,
+           k->bridged, k->realignments, w);
+    assert_true(k->lost > 400 && k->lost < 700);
+    assert_true(k->bridged >= k->lost - 10 * k->realignments);
+    assert_true(labs((long)(k->lost + k->used)
+                     - lround(sc_sim_plan_duration(&s) * s.sample_rate)) <= 1);
+    assert_true(w < 4.5);
+}
+
+/* fault hooks of the S rows */
+typedef struct {
+    int kind;
+    double t_from;
+    int16_t stuck;
+    int have_stuck;
+    sc_sim_rng_t rng;
+    long n;
+    int phase50;
+} sfault_t;
+static sfault_t g_f;
+
+enum { F_BURSTS = 1, F_STUCK_TEMP, F_NOISY_TEMP, F_HOT_TEMP, F_VIB50, F_REORDER };
+
+static sc_sim_fault_action_t sfault(void *user, sc_sim_event_t *ev)
+{
+    sfault_t *f = user;
+    if (ev->type == SC_SIM_EV_IMU) {
+        const double t = ev->imu.t;
+        if (f->kind == F_BURSTS && t > 100.0 && fmod(t, 100.0) < 0.2) {
+            f->n++;
+            return SC_SIM_FAULT_DROP;  /* 20-sample bursts every 100 s */
+        }
+        if (f->kind == F_VIB50) {
+            /* 50 Hz vibration at the 100 Hz rate: its increments alternate in
+             * sign (0.2 deg/s and 0.05 g peak over a half period). The sim has
+             * no vibration model: it is added to the counts. */
+            const int32_t s = (ev->imu.seq & 1) ? 1 : -1;
+            const double w = 2.0 * SC_SIM_PI * 50.0;
+            const double dth = 2.0 * 0.2 * SC_SIM_DEG / w, ddv = 2.0 * 0.05 * SC_SIM_G0 / w;
+            int i;
+            for (i = 0; i < 3; i++) {
+                ev->imu.dtheta[i] += s * (int32_t)lround(dth / 1e-7 * (i == 1 ? 0.5 : 1.0));
+                ev->imu.dv[i] += s * (int32_t)lround(ddv / 1e-6 * (i == 2 ? 1.0 : 0.3));
+            }
+        }
+        if (f->kind == F_REORDER && t > 100.0 && ((long)(t * 100.0 + 0.5) % 997) == 0) {
+            f->n++;
+            return SC_SIM_FAULT_DUPLICATE;
+        }
+    } else if (ev->temp.t >= f->t_from) {
+        if (f->kind == F_STUCK_TEMP) {
+            if (!f->have_stuck) {
+                f->stuck = ev->temp.gyro[0];
+                f->have_stuck = 1;
+            }
+            ev->temp.gyro[0] = f->stuck;
+        } else if (f->kind == F_NOISY_TEMP) {
+            /* accel y: 0.5 C RMS white noise */
+            ev->temp.accel[1] = (int16_t)(ev->temp.accel[1]
+                                          + lround(0.5 * 256.0 * sc_sim_rng_gauss(&f->rng)));
+        } else if (f->kind == F_HOT_TEMP) {
+            ev->temp.gyro[2] = (int16_t)(140 * 256); /* beyond max_c = 130 C */
+        }
+    }
+    return SC_SIM_FAULT_PASS;
+}
+
+static double run_faulted(int kind, double t_from, sc_sim_config_t *s)
+{
+    sc_config_t c;
+    short_plan(s, &c, 31);
+    memset(&g_f, 0, sizeof g_f);
+    g_f.kind = kind;
+    g_f.t_from = t_from;
+    sc_sim_rng_seed(&g_f.rng, 99);
+    s->fault_cb = sfault;
+    s->fault_user = &g_f;
+    assert_int_equal(run_sim(s, &c, &g_out), 0);
+    assert_int_equal(g_out.res.phase, SC_PHASE_RUNNING);
+    return worst_ratio(&g_out);
+}
+
+/* bursts of 20 lost samples (> max_bridge) during the motion: each forces a
+ * re-alignment (attitude lost), all counted; the result stays consistent. */
+static void test_S03_loss_bursts_realign_and_stay_consistent(void **state)
+{
+    sc_sim_config_t s;
+    const sc_counters_t *k = &g_out.res.counters;
+    double w;
+    (void)state;
+    w = run_faulted(F_BURSTS, 0.0, &s);
+    printf("    bursts: %ld dropped, lost %u realign %u, worst |err|/sigma %.2f\n", g_f.n, k->lost,
+           k->realignments, w);
+    assert_int_equal(k->lost, (uint32_t)g_f.n);
+    assert_true(k->realignments >= 3);
+    assert_true(w < 4.5);
+}
+
+/* repeated samples inside the motion: rejected, counted, no effect */
+static void test_S04_repeated_samples_in_motion_are_rejected(void **state)
+{
+    sc_sim_config_t s;
+    const sc_counters_t *k = &g_out.res.counters;
+    double w;
+    (void)state;
+    w = run_faulted(F_REORDER, 0.0, &s);
+    printf("    repeats: %ld injected, rej_duplicate %u, worst |err|/sigma %.2f\n", g_f.n,
+           k->rej_duplicate, w);
+    assert_int_equal(k->rej_duplicate, (uint32_t)g_f.n);
+    assert_int_equal(k->lost, 0);
+    assert_true(w < 4.5);
+}
+
+/* gyro x temperature frozen from 200 s: detected as stuck, substituted */
+static void test_S05_stuck_temperature_channel_degrades_consistently(void **state)
+{
+    sc_sim_config_t s;
+    double w;
+    (void)state;
+    w = run_faulted(F_STUCK_TEMP, 200.0, &s);
+    printf("    stuck gyro x temperature: stuck_events %u rej_stuck %u substituted %u, worst %.2f\n",
+           g_out.res.thermal.stuck_events, g_out.res.thermal.rej_stuck,
+           g_out.res.counters.temp_substituted, w);
+    assert_true(g_out.res.thermal.stuck_events >= 1);
+    assert_true(g_out.res.counters.temp_substituted > 0);
+    assert_true(w < 4.5);
+}
+
+/* accel y temperature with 0.5 C RMS noise: used (not detectable as
+ * invalid), degraded but consistent */
+static void test_S06_noisy_temperature_channel_degrades_consistently(void **state)
+{
+    sc_sim_config_t s;
+    double w;
+    (void)state;
+    w = run_faulted(F_NOISY_TEMP, 0.0, &s);
+    printf("    noisy accel y temperature: worst |err|/sigma %.2f, meas_rejected %u\n", w,
+           g_out.res.counters.meas_rejected);
+    assert_true(w < 4.5);
+}
+
+/* gyro z temperature reads 140 C (beyond the plausible range) from 200 s:
+ * rejected, substituted */
+static void test_S07_temperature_outside_range_is_rejected(void **state)
+{
+    sc_sim_config_t s;
+    double w;
+    (void)state;
+    w = run_faulted(F_HOT_TEMP, 200.0, &s);
+    printf("    140 C gyro z: rej_absurd %u substituted %u, worst %.2f\n",
+           g_out.res.thermal.rej_absurd, g_out.res.counters.temp_substituted, w);
+    assert_true(g_out.res.thermal.rej_absurd > 1000);
+    assert_true(g_out.res.counters.temp_substituted > 1000);
+    assert_true(w < 4.5);
+}
+
+/* 50 Hz vibration (aliased at the 100 Hz rate) on top of the motion */
+static void test_S08_mains_vibration_stays_consistent(void **state)
+{
+    sc_sim_config_t s;
+    double w;
+    (void)state;
+    w = run_faulted(F_VIB50, 0.0, &s);
+    printf("    50 Hz vibration: worst |err|/sigma %.2f, meas_rejected %u of %u\n", w,
+           g_out.res.counters.meas_rejected,
+           g_out.res.counters.meas_rejected + g_out.res.counters.meas_used);
+    assert_int_equal(g_out.res.counters.numeric_errors, 0);
+    assert_true(w < 4.5);
+}
+
+/* A unit left static: the rotation-dependent parameters (scale factors,
+ * misalignments, and what needs more than one attitude) cannot be learned:
+ * their sigmas must stay near sigma0, and every error within its sigma. */
+static void test_S09_static_unit_claims_no_false_confidence(void **state)
+{
+    sc_sim_config_t s;
+    sc_config_t c;
+    double w;
+    int learned;
+    (void)state;
+    sc_sim_config_default(&s);
+    s.seed = 31;
+    sc_sim_plan_clear(&s);
+    assert_int_equal(sc_sim_plan_static(&s, 570.0), SC_OK);
+    sc_config_default(&c, SC_GRADE_NAV);
+    assert_int_equal(run_sim(&s, &c, &g_out), 0);
+    w = worst_ratio(&g_out);
+    learned = n_learned(&g_out);
+    printf("    static: %d parameters learned (clean plan: %d), worst |err|/sigma %.2f\n",
+           learned, g_clean_learned, w);
+    assert_true(w < 4.5);
+    assert_true(learned <= 8); /* measured 4; the three-axis plan learns 30 */
+}
+
+/* Rotation about one instrument axis only (x along the table axis, no
+ * re-mount): fewer parameters observable than with three; the rest keep
+ * their sigmas, all errors within them. */
+static void test_S10_one_axis_rotation_keeps_unobservable_sigmas(void **state)
+{
+    sc_sim_config_t s;
+    sc_config_t c;
+    double w;
+    int learned, k;
+    (void)state;
+    sc_sim_config_default(&s);
+    s.seed = 31;
+    sc_sim_plan_clear(&s);
+    assert_int_equal(sc_sim_plan_static(&s, 60.0), SC_OK);
+    for (k = 0; k < 2; k++) {
+        assert_int_equal(sc_sim_plan_rotate(&s, 0, 10.0 * SC_SIM_DEG, 120.0), SC_OK);
+        assert_int_equal(sc_sim_plan_static(&s, 10.0), SC_OK);
+        assert_int_equal(sc_sim_plan_rotate(&s, 0, -10.0 * SC_SIM_DEG, 120.0), SC_OK);
+        assert_int_equal(sc_sim_plan_static(&s, 10.0), SC_OK);
+    }
+    sc_config_default(&c, SC_GRADE_NAV);
+    assert_int_equal(run_sim(&s, &c, &g_out), 0);
+    w = worst_ratio(&g_out);
+    learned = n_learned(&g_out);
+    printf("    one axis: %d parameters learned (three axes: %d), worst |err|/sigma %.2f\n",
+           learned, g_clean_learned, w);
+    assert_true(w < 4.5);
+    assert_true(learned <= 24); /* measured 17; the three-axis plan learns 30 */
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_A01_lost_single_sample_is_bridged_and_counted),
+        cmocka_unit_test(test_A02_lost_burst_within_max_bridge_is_bridged),
+        cmocka_unit_test(test_A03_lost_burst_beyond_max_bridge_realigns),
+        cmocka_unit_test(test_A04_repeated_sample_is_rejected),
+        cmocka_unit_test(test_A05_reordered_pair_late_one_rejected_gap_bridged),
+        cmocka_unit_test(test_A06_utime_backward_is_rejected),
+        cmocka_unit_test(test_A07_time_jump_forward_uses_nominal_dt),
+        cmocka_unit_test(test_A08_stalled_clock_rejects_then_realigns),
+        cmocka_unit_test(test_A09_slow_clock_is_a_counted_time_anomaly),
+        cmocka_unit_test(test_A10_saturation_and_fault_flags_are_rejected_and_bridged),
+        cmocka_unit_test(test_A11_int32_extreme_counts_are_rejected),
+        cmocka_unit_test(test_A12_null_arguments_are_refused),
+        cmocka_unit_test(test_A13_dead_temperature_channel_is_substituted),
+        cmocka_unit_test(test_A14_out_of_range_temperature_is_rejected),
+        cmocka_unit_test(test_A15_stuck_temperature_channel_is_detected),
+        cmocka_unit_test(test_A16_temperature_time_backward_is_rejected),
+        cmocka_unit_test(test_S01_clean_short_plan_reference),
+        cmocka_unit_test(test_S02_random_loss_is_bridged_and_consistent),
+        cmocka_unit_test(test_S03_loss_bursts_realign_and_stay_consistent),
+        cmocka_unit_test(test_S04_repeated_samples_in_motion_are_rejected),
+        cmocka_unit_test(test_S05_stuck_temperature_channel_degrades_consistently),
+        cmocka_unit_test(test_S06_noisy_temperature_channel_degrades_consistently),
+        cmocka_unit_test(test_S07_temperature_outside_range_is_rejected),
+        cmocka_unit_test(test_S08_mains_vibration_stays_consistent),
+        cmocka_unit_test(test_S09_static_unit_claims_no_false_confidence),
+        cmocka_unit_test(test_S10_one_axis_rotation_keeps_unobservable_sigmas),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

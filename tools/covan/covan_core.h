@@ -1,0 +1,83 @@
+/* covan_core.h - covariance analysis with the library's own filter.
+ *
+ * Runs the truth simulator noise-free (sc_sim_config_ideal, zero truth) over
+ * a plan and a temperature profile, through a fresh sc_calib_t: the library's
+ * own F, H, Q, R, gating/deferral and U-D code. With noise-free data and a
+ * perfect sensor the innovations are ~0 and the covariance recursion depends
+ * only on the trajectory (attitude, rates, temperatures): this is the
+ * covariance analysis. Sigmas are recorded every `every_s` seconds. */
+#ifndef COVAN_CORE_H
+#define COVAN_CORE_H
+
+#include "sc_calib.h"
+#include "sc_sim.h"
+
+typedef enum { COVAN_PROF_SELF_HEATING = 0, COVAN_PROF_CHAMBER, COVAN_PROF_CONSTANT,
+               COVAN_PROF_SINGLE_EXP, COVAN_PROF_RAMP, COVAN_PROF_TABLE } covan_profile_t;
+typedef enum { COVAN_PLAN_THREE_CYCLES = 0, COVAN_PLAN_MULTI_AXIS } covan_plan_t;
+
+typedef struct {
+    sc_grade_t grade;
+    covan_profile_t profile;
+    covan_plan_t plan;
+    sc_sim_plan_opts_t po;      /* plan builder options (rate, durations, ...) */
+    int fast_axis_change;       /* multi-axis: -1 default, 1 fast (short rotations,
+                                   n_blocks), 0 slow (1 block, long rotations, same length) */
+    double duration;            /* > 0: stop at this time, s */
+    double ramp_rate;           /* C/s for the ramp profile */
+    /* COVAN_PROF_TABLE: n rows of time (s) and six temperatures (C), accel
+     * x y z then gyro x y z; must outlive covan_run (covan_read_table) */
+    int table_n;
+    double *table_t;
+    double (*table_T)[SC_SIM_N_TEMP];
+    double sample_rate;         /* Hz (default 100) */
+    int n_sub;                  /* simulator quadrature sub-intervals (default 1) */
+    double every_s;             /* record interval, s (default 10) */
+    double temp_noise;          /* temperature sensor noise, C; < 0 (default): 0
+                                   except for the constant profile, where the
+                                   nominal 0.005 C is used (see covan_configure) */
+} covan_opts_t;
+
+#define COVAN_NT SC_SIM_N_TEMP
+typedef struct {
+    double t;
+    double T[COVAN_NT], dTdt[COVAN_NT];
+    double rate_deg_s[2];       /* table axis 0, 1 */
+    double sigma[SC_N_PARAMS];  /* engineering units (sc_params.h eng_unit) */
+} covan_rec_t;
+
+typedef struct {
+    int n, cap;
+    covan_rec_t *rec;
+    double sigma0[SC_N_PARAMS]; /* engineering units */
+    double sigma[SC_N_PARAMS];  /* final */
+    double plan_s;              /* plan length, s */
+    double sim_s;               /* simulated time covered, s */
+    double wall_s;              /* wall time of the run, s */
+    sc_counters_t cnt;
+    /* final correlations: for each parameter, the other parameter with the
+     * largest |correlation| and that correlation */
+    int corr_with[SC_N_PARAMS];
+    double corr[SC_N_PARAMS];
+} covan_out_t;
+
+/* Hook called before (post = 0) and after (post = 1) every sc_step. */
+typedef void (*covan_hook_t)(void *user, const sc_calib_t *cal, int post);
+
+void covan_opts_default(covan_opts_t *o);
+/* Builds the simulator and library configurations of o. */
+int covan_configure(const covan_opts_t *o, sc_sim_config_t *s, sc_config_t *c);
+/* Runs; out->rec is malloc'ed (covan_out_free). Returns 0 on success. */
+int covan_run(const covan_opts_t *o, covan_out_t *out, covan_hook_t hook, void *user);
+void covan_out_free(covan_out_t *out);
+
+int covan_parse_profile(const char *s, covan_profile_t *p);
+int covan_parse_plan(const char *s, covan_plan_t *p);
+/* Reads a CSV of "time,T_ax,T_ay,T_az,T_gx,T_gy,T_gz" (a header line and
+ * lines starting with '#' are skipped) into o (profile = TABLE). 0 on success. */
+int covan_read_table(const char *path, covan_opts_t *o);
+const char *covan_profile_name(covan_profile_t p);
+/* 1 for the temperature coefficients (the paper's ">= 10x" claim) */
+int covan_is_temp_coeff(int param);
+
+#endif
