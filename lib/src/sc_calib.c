@@ -535,12 +535,10 @@ sc_status_t sc_push_imu(sc_calib_t *c, int64_t utime_us, int32_t seq,
      * with the nominal rate (stalled or jumping clock) */
     {
         const int64_t step = utime_us - c->last_utime_us;
-        const int64_t expect = dseq > 1 && c->phase == SC_PHASE_RUNNING
-                                   ? (int64_t)c->nominal_dt_us
-                                   : (int64_t)c->nominal_dt_us;
+        const int64_t expect = (int64_t)c->nominal_dt_us;
         int64_t d = step;
         if (dseq > 1) {
-            d = step - (int64_t)(dseq - 1) * c->nominal_dt_us;
+            d = step - ((int64_t)dseq - 1) * c->nominal_dt_us;
         }
         if (d < expect / 2 || d > expect + expect / 2) {
             c->cnt.time_anomalies++;

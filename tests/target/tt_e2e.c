@@ -147,7 +147,7 @@ static void test_e2e_run_matches_host(void)
     TT_EQ(e2e_config(h, &cfg), SC_OK);
     TT_EQ(sc_init(&cal, &cfg), SC_OK);
     TT_EQ(sc_m4_flash_init(&flash, &geom, 1), SC_PORT_OK);
-    TT_EQ(sc_port_store_config(&ckr, &flash, 16384, (uint32_t)sc_checkpoint_size()), SC_PORT_OK);
+    TT_EQ(sc_port_store_config(&ckr, &flash, 16384, (uint32_t)sc_checkpoint_size() + 64u), SC_PORT_OK);
     memset(&tally, 0, sizeof tally);
     t0 = sc_m4_ticks();
     for (i = 0; i < h->n_records; i++) {
