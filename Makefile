@@ -119,8 +119,9 @@ $(BUILD)/bench/report_accuracy: bench/report_accuracy.c $(TEST_SUPPORT_OBJ) $(LI
 VALGRIND_SUITES ?= $(filter-out $(BUILD)/tests/test_calib,$(TEST_BIN))
 valgrind: prereqs
 	@$(MAKE) --no-print-directory tests
-	@s=0; for t in $(VALGRIND_SUITES); do \
-	    valgrind -q --error-exitcode=9 $$t >/dev/null 2>$$t.vg || { echo "valgrind: $$t failed (see $$t.vg)"; s=1; }; \
+	@mkdir -p $(BUILD)/valgrind; s=0; for t in $(VALGRIND_SUITES); do \
+	    log=$(BUILD)/valgrind/$$(basename $$t).log; \
+	    valgrind -q --error-exitcode=9 $$t >/dev/null 2>$$log || { echo "valgrind: $$t failed (see $$log)"; s=1; }; \
 	done; [ $$s -eq 0 ] && echo "valgrind: $(words $(VALGRIND_SUITES)) suites clean"; exit $$s
 
 # Rewrites tests/golden/ from the double build (review the diff: it is the

@@ -54,23 +54,12 @@ static void prepare(void)
 }
 
 #ifdef FUZZ_CK_SEMANTIC
-static uint32_t crc32_update(uint32_t crc, const uint8_t *p, size_t n)
-{
-    size_t i;
-    int b;
-    for (i = 0; i < n; i++) {
-        crc ^= p[i];
-        for (b = 0; b < 8; b++) {
-            crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
-        }
-    }
-    return crc;
-}
+#include "sc_crc.h"
 static void fix_crc(uint8_t *buf, size_t len)
 {
     uint32_t crc = 0u;
     memcpy(buf + 16, &crc, 4); /* header: magic, version, size, build, crc */
-    crc = ~crc32_update(0xFFFFFFFFu, buf, len);
+    crc = ~sc_crc32_update(0xFFFFFFFFu, buf, len);
     memcpy(buf + 16, &crc, 4);
 }
 #endif

@@ -21,12 +21,12 @@ LCMGEN_OBJ := $(patsubst $(LCMGEN_DIR)/%.c,$(HOST_B)/lcmgen/%.o,$(LCMGEN_C))
 # its headers are system headers (-isystem) so they do not warn in ours.
 HOST_CFLAGS := -std=c99 -D_POSIX_C_SOURCE=200809L -Wall -Wextra -Wpedantic -Wshadow \
                -Wno-unused-parameter -Werror -MMD -MP
-HOST_CPPFLAGS := $(CPPFLAGS_LIB) -Iport/host -Itools/sim -Itools/gen -Ihost_sim -isystem $(LCMGEN_DIR)
+HOST_CPPFLAGS := $(CPPFLAGS_LIB) -Iport/host -Itools/sim -Itools/generator -Ihost_sim -isystem $(LCMGEN_DIR)
 HOST_LIBS := -llcm -lm
 
 # only the LCM edge (sch_*); port/host also holds the POSIX port of the library
 PORT_HOST_OBJ := $(patsubst port/host/%.c,$(HOST_B)/port/%.o,$(wildcard port/host/sch_*.c))
-GEN_OBJ := $(patsubst tools/gen/%.c,$(HOST_B)/gen/%.o,$(wildcard tools/gen/*.c))
+GEN_OBJ := $(patsubst tools/generator/%.c,$(HOST_B)/gen/%.o,$(wildcard tools/generator/*.c))
 HS_ALL_OBJ := $(patsubst host_sim/%.c,$(HOST_B)/hs/%.o,$(wildcard host_sim/*.c))
 HS_MAIN_OBJ := $(HOST_B)/hs/hs_main.o
 HS_OBJ := $(filter-out $(HS_MAIN_OBJ),$(HS_ALL_OBJ))
@@ -53,7 +53,7 @@ $(HOST_B)/lcmgen/%.o: $(LCMGEN_DIR)/%.c | $(HOST_B)/lcmgen
 $(HOST_B)/port/%.o: port/host/%.c $(LCMGEN_DIR)/.stamp | $(HOST_B)/port
 	$(CC) $(HOST_CPPFLAGS) $(HOST_CFLAGS) $(CFLAGS_COMMON) -c $< -o $@
 
-$(HOST_B)/gen/%.o: tools/gen/%.c $(LCMGEN_DIR)/.stamp | $(HOST_B)/gen
+$(HOST_B)/gen/%.o: tools/generator/%.c $(LCMGEN_DIR)/.stamp | $(HOST_B)/gen
 	$(CC) $(HOST_CPPFLAGS) $(HOST_CFLAGS) $(CFLAGS_COMMON) -c $< -o $@
 
 $(HOST_B)/hs/%.o: host_sim/%.c $(LCMGEN_DIR)/.stamp | $(HOST_B)/hs

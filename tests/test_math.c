@@ -6,6 +6,7 @@
 #include <cmocka.h>
 #include <math.h>
 #include "sc_math.h"
+#include "sc_crc.h"
 
 #if SC_REAL_DOUBLE
 #define TOL 1e-12
@@ -96,6 +97,16 @@ static void test_isfinite(void **state)
     assert_false(sc_isfinite((sc_real_t)-INFINITY));
 }
 
+/* The CRC-32 of checkpoints and stored records is the zlib one, chainable. */
+static void test_crc32_known_answer_and_chaining(void **state)
+{
+    const uint8_t s[] = "123456789";
+    (void)state;
+    assert_int_equal(~sc_crc32_update(0xFFFFFFFFu, s, 9), 0xCBF43926u);
+    assert_int_equal(~sc_crc32_update(sc_crc32_update(0xFFFFFFFFu, s, 4), s + 4, 5), 0xCBF43926u);
+    assert_int_equal(~sc_crc32_update(0xFFFFFFFFu, s, 0), 0u);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -105,6 +116,7 @@ int main(void)
         cmocka_unit_test(test_quat_composition_about_one_axis),
         cmocka_unit_test(test_normalize_rejects_zero_and_nan),
         cmocka_unit_test(test_isfinite),
+        cmocka_unit_test(test_crc32_known_answer_and_chaining),
     };
     return cmocka_run_group_tests_name("math", tests, NULL, NULL);
 }

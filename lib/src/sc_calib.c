@@ -17,6 +17,7 @@
 #include <stddef.h>
 #include <string.h>
 #include "sc_calib.h"
+#include "sc_crc.h"
 #include "sc_math.h"
 
 #define NS SC_N_STATES
@@ -387,7 +388,8 @@ static void maybe_close_interval(sc_calib_t *c, int64_t t_us)
         return; /* the interval grows; nothing is lost */
     }
     if (c->acc.n >= SC_STRAPDOWN_MAX_SAMPLES - 1) {
-        /* the caller stopped calling sc_step: drop the interval, keep going */
+        /* sc_step was late for a whole strapdown interval's capacity: the
+         * interval is still used, the lateness is counted as a health event */
         c->cnt.numeric_errors++;
     }
     if (sc_strapdown_end_interval(&c->sd, &iv) != SC_OK) {
@@ -621,7 +623,7 @@ sc_status_t sc_step(sc_calib_t *c)
         return st;
     }
     /* groups held fixed have no columns */
-    for (k = SC_N_NAV; k < NS; k++) {
+    for (k = c->cfg.groups == SC_GROUP_ALL ? NS : SC_N_NAV; k < NS; k++) {
         if (!estimated(c, k)) {
             for (i = 0; i < 3; i++) {
                 o->phi_top[i * NS + k] = SC_R(0.0);
@@ -795,19 +797,6 @@ typedef struct {
 
 #define CK_BUILD ((uint32_t)(SC_REAL_DOUBLE) | ((uint32_t)SC_N_STATES << 8))
 
-static uint32_t crc32_update(uint32_t crc, const uint8_t *p, size_t n)
-{
-    size_t i;
-    int b;
-    for (i = 0; i < n; i++) {
-        crc ^= p[i];
-        for (b = 0; b < 8; b++) {
-            crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
-        }
-    }
-    return crc;
-}
-
 /* A checkpoint whose CRC is right must still describe a healthy filter:
  * right dimension, known phase and flags, D positive and finite, estimates
  * finite (a record written by a broken or foreign build is refused). The
@@ -867,7 +856,7 @@ sc_status_t sc_checkpoint_save(const sc_calib_t *c, uint8_t *buf, size_t cap, si
     h.size = (uint32_t)sizeof(sc_calib_t);
     h.build = CK_BUILD;
     h.crc = 0u;
-    h.crc = ~crc32_update(crc32_update(0xFFFFFFFFu, (const uint8_t *)&h, sizeof h),
+    h.crc = ~sc_crc32_update(sc_crc32_update(0xFFFFFFFFu, (const uint8_t *)&h, sizeof h),
                           (const uint8_t *)c, sizeof *c);
     memcpy(buf, &h, sizeof h);
     memcpy(buf + sizeof h, c, sizeof *c);
@@ -894,7 +883,7 @@ sc_status_t sc_checkpoint_load(sc_calib_t *c, const uint8_t *buf, size_t len)
     }
     want = h.crc;
     h.crc = 0u;
-    crc = ~crc32_update(crc32_update(0xFFFFFFFFu, (const uint8_t *)&h, sizeof h),
+    crc = ~sc_crc32_update(sc_crc32_update(0xFFFFFFFFu, (const uint8_t *)&h, sizeof h),
                         buf + sizeof h, sizeof(sc_calib_t));
     if (crc != want) {
         return SC_E_CRC;

@@ -343,27 +343,24 @@ sc_status_t sc_model_build(const sc_model_acc_t *a, const sc_comp_t *c,
     g_mg_per_rad = env->gravity / mg;
     memset(o, 0, sizeof *o);
 
-    /* A = I - [u^ x] T */
     {
-        sc_real_t S[9];
+        sc_real_t S[9]; /* [u^ x] */
         sc_mat3_skew(env->u_hat, S);
+        /* A = I - [u^ x] T */
         for (r = 0; r < 3; r++) {
             for (j = 0; j < 3; j++) {
                 o->phi_top[r * NS + j] = (r == j ? SC_R(1.0) : SC_R(0.0)) - S[3 * r + j] * T;
             }
         }
-    }
-
-    /* Attitude columns of H: z = xbar x f_ref -> E: +g xbar_N, N: -g xbar_E,
-     * with xbar = (I + [u^ x] T / 2) x(t1): the Earth-rate drift of x
-     * within the interval, seen at its mean time. */
-    for (j = 0; j < 3; j++) {
-        sc_real_t S[9], m_nj, m_ej;
-        sc_mat3_skew(env->u_hat, S);
-        m_nj = (j == 1 ? SC_R(1.0) : SC_R(0.0)) + SC_R(0.5) * T * S[3 + j];
-        m_ej = (j == 0 ? SC_R(1.0) : SC_R(0.0)) + SC_R(0.5) * T * S[j];
-        o->H[0 * NS + SC_X_ATT + j] = g_mg_per_rad * si(SC_X_ATT + j) * m_nj;
-        o->H[1 * NS + SC_X_ATT + j] = -g_mg_per_rad * si(SC_X_ATT + j) * m_ej;
+        /* Attitude columns of H: z = xbar x f_ref -> E: +g xbar_N, N: -g xbar_E,
+         * with xbar = (I + [u^ x] T / 2) x(t1): the Earth-rate drift of x
+         * within the interval, seen at its mean time. */
+        for (j = 0; j < 3; j++) {
+            const sc_real_t m_nj = (j == 1 ? SC_R(1.0) : SC_R(0.0)) + SC_R(0.5) * T * S[3 + j];
+            const sc_real_t m_ej = (j == 0 ? SC_R(1.0) : SC_R(0.0)) + SC_R(0.5) * T * S[j];
+            o->H[0 * NS + SC_X_ATT + j] = g_mg_per_rad * si(SC_X_ATT + j) * m_nj;
+            o->H[1 * NS + SC_X_ATT + j] = -g_mg_per_rad * si(SC_X_ATT + j) * m_ej;
+        }
     }
 
     /* Horizontal Earth-rate error: dx/dt += du (rad/s per rad/s) */

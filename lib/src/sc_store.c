@@ -6,6 +6,7 @@
  */
 #include <string.h>
 #include "sc_store.h"
+#include "sc_crc.h"
 #include "sc_math.h"
 
 #define HDR SC_STORE_HEADER_BYTES
@@ -13,25 +14,6 @@
 #if (SC_STORE_CHUNK) < 64u || ((SC_STORE_CHUNK) & ((SC_STORE_CHUNK) - 1u)) != 0u
 #error "SC_STORE_CHUNK must be a power of two >= 64"
 #endif
-
-/* ---------------------------------------------------------------- CRC-32 */
-
-/* IEEE 802.3 / zlib CRC-32, reflected, four bits at a time (64-byte table). */
-static const uint32_t crc_nibble[16] = {
-    0x00000000u, 0x1DB71064u, 0x3B6E20C8u, 0x26D930ACu, 0x76DC4190u, 0x6B6B51F4u,
-    0x4DB26158u, 0x5005713Cu, 0xEDB88320u, 0xF00F9344u, 0xD6D6A3E8u, 0xCB61B38Cu,
-    0x9B64C2B0u, 0x86D3D2D4u, 0xA00AE278u, 0xBDBDF21Cu};
-
-static uint32_t crc_update(uint32_t crc, const uint8_t *p, uint32_t n)
-{
-    uint32_t i;
-    for (i = 0; i < n; i++) {
-        crc ^= p[i];
-        crc = (crc >> 4) ^ crc_nibble[crc & 15u];
-        crc = (crc >> 4) ^ crc_nibble[crc & 15u];
-    }
-    return crc;
-}
 
 /* ------------------------------------------------------------ byte order */
 
@@ -136,7 +118,7 @@ static sc_status_t crc_storage(const sc_store_cfg_t *cfg, uint32_t addr, uint32_
         if (cfg->read(cfg->context, addr, buf.b, k) != 0) {
             return SC_E_IO;
         }
-        c = crc_update(c, buf.b, k);
+        c = sc_crc32_update(c, buf.b, k);
         addr += k;
         n -= k;
     }
@@ -162,7 +144,7 @@ static sc_status_t scan_slot(const sc_store_cfg_t *cfg, int s, uint32_t type, sl
     if (cfg->read(cfg->context, base + hdr_off(cfg), h, HDR) != 0) {
         return SC_E_IO;
     }
-    if (~crc_update(0xFFFFFFFFu, h, HDR - 4u) != get_u32(h + 24)) {
+    if (~sc_crc32_update(0xFFFFFFFFu, h, HDR - 4u) != get_u32(h + 24)) {
         out->state = SLOT_CORRUPT;
         return SC_OK;
     }
@@ -266,7 +248,7 @@ sc_status_t sc_store_load(const sc_store_cfg_t *cfg, uint32_t type, void *buf, u
     }
     /* the bytes in RAM are those of the record (storage did not change
      * under the load, the read was not disturbed) */
-    if (~crc_update(0xFFFFFFFFu, dst, in.len) != in.crc) {
+    if (~sc_crc32_update(0xFFFFFFFFu, dst, in.len) != in.crc) {
         return SC_E_CRC;
     }
     if (info != NULL) {
@@ -350,8 +332,8 @@ sc_status_t sc_store_save(const sc_store_cfg_t *cfg, uint32_t type, const void *
     put_u32(h + 8, type);
     put_u32(h + 12, len);
     put_u32(h + 16, seq);
-    put_u32(h + 20, ~crc_update(0xFFFFFFFFu, (const uint8_t *)data, len));
-    put_u32(h + 24, ~crc_update(0xFFFFFFFFu, h, HDR - 4u));
+    put_u32(h + 20, ~sc_crc32_update(0xFFFFFFFFu, (const uint8_t *)data, len));
+    put_u32(h + 24, ~sc_crc32_update(0xFFFFFFFFu, h, HDR - 4u));
     st = prog_bytes(cfg, base + hdr_off(cfg), h, HDR);
     if (st != SC_OK) {
         return st;
