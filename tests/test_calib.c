@@ -28,10 +28,12 @@ static void setup_run(sc_grade_t grade, int ideal, uint64_t seed, sc_sim_config_
 
 /* Noise-free, quantisation-free data: systematic model, frame or
  * integration errors show first here. Every parameter whose sigma shrank at
- * least 5x must be within 1 sigma. (The target is 0.5 sigma; what is
- * measured here is 0.58 sigma (seed 1), probably the temperature
- * derivative's 4 s lag, see docs/MODEL-NOTES.md; the bound is the honest
- * one until that is removed.) */
+ * least 5x must be within 1 sigma. (The target is 0.5 sigma; measured here
+ * 0.58 sigma (seed 1, gyro.bias_tc.y), and 0.81 / 0.73 on seeds 2 / 3
+ * (gyro.bias_tc.x). The temperature derivative's 4 s lag is part of it:
+ * tuned to 2 s / 1 s (sc_thermal_tune_for_lag) seed 1 gives 0.47 / 0.44
+ * (then acc.gamma.zz), seeds 2 and 3 at 1 s 0.67 and 0.55. The rest is not
+ * explained yet; the bound is the honest one until it is.) */
 static void test_noise_free_nav_errors_within_sigma(void **state)
 {
     sc_sim_config_t s;
@@ -76,6 +78,8 @@ static void test_noisy_nav_errors_consistent_with_sigmas(void **state)
         sc_config_t c;
         setup_run(SC_GRADE_NAV, 0, seeds[k], &s, &c);
         assert_int_equal(run_sim(&s, &c, &g_out), 0);
+        assert_int_equal(g_out.res.health, SC_HEALTH_OK); /* no false alarm */
+        assert_int_equal(g_out.res.counters.reinflations, 0);
         for (i = 0; i < SC_N_PARAMS; i++) {
             const double r = g_out.err[i] / g_out.sigma[i];
             ss += r * r;
@@ -106,6 +110,7 @@ static void test_noisy_mems_consistency_does_not_regress(void **state)
         sc_config_t c;
         setup_run(SC_GRADE_MEMS, 0, (uint64_t)k, &s, &c);
         assert_int_equal(run_sim(&s, &c, &g_out), 0);
+        assert_int_equal(g_out.res.counters.reinflations, 0);
         for (i = 0; i < SC_N_PARAMS; i++) {
             const double r = g_out.err[i] / g_out.sigma[i];
             ss += r * r;
@@ -119,6 +124,35 @@ static void test_noisy_mems_consistency_does_not_regress(void **state)
            sqrt(ss / n), worst);
     assert_true(sqrt(ss / n) < 2.5);
     assert_true(worst < 10.0);
+}
+
+/* Filter health: a gyro bias jump of 10 deg/h on every axis at 1500 s
+ * (nav grade: 10 a priori sigmas, 1000 final sigmas), a sensor fault the
+ * constant-bias model cannot follow. The innovation statistics must see it
+ * and the result must say so (health not OK), instead of reporting the
+ * wrong biases with small sigmas. Measured: a 1 deg/h jump is NOT seen
+ * (mean nu^2/s stays 0.92 while the biases end 16 sigma off): the tilt
+ * states absorb the drift and the innovations stay white enough; see
+ * docs/RELIABILITY.md, "Filter health". */
+static void test_gyro_bias_jump_is_detected_and_reported(void **state)
+{
+    static run_sim_out_t jump_out; /* its inputs must not leak into g_out */
+    sc_sim_config_t s;
+    sc_config_t c;
+    int i;
+    (void)state;
+    setup_run(SC_GRADE_NAV, 0, 1, &s, &c);
+    memset(&jump_out, 0, sizeof jump_out);
+    jump_out.step_at_s = 1500.0;
+    for (i = 0; i < 3; i++) {
+        jump_out.gyro_step[i] = 10.0 * 4.84813681109536e-6; /* 10 deg/h */
+    }
+    assert_int_equal(run_sim(&s, &c, &jump_out), 0);
+    printf("    gyro bias jump 10 deg/h at 1500 s: reinflations %u, health %d (2: diverged), "
+           "mean nu^2/s %.2f\n",
+           jump_out.res.counters.reinflations, (int)jump_out.res.health, (double)jump_out.res.nis);
+    assert_true(jump_out.res.counters.reinflations >= 1);
+    assert_true(jump_out.res.health != SC_HEALTH_OK);
 }
 
 #if SC_WITH_LEVER
@@ -430,6 +464,8 @@ static void test_heading_uncertainty_of_gyrocompassing_keeps_gyro_biases_consist
         sc_config_t c;
         setup_run(SC_GRADE_NAV, 0, seeds[k], &s, &c);
         assert_int_equal(run_sim(&s, &c, &g_out), 0);
+        assert_int_equal(g_out.res.health, SC_HEALTH_OK); /* no false alarm */
+        assert_int_equal(g_out.res.counters.reinflations, 0);
         for (a = 0; a < 3; a++) {
             const int i = SC_X_GYRO_BIAS + a - SC_N_NAV;
             const double r = g_out.err[i] / g_out.sigma[i];
@@ -502,6 +538,7 @@ int main(void)
 #if SC_WITH_LEVER
         cmocka_unit_test(test_lever_arm_and_gsens_estimated_within_4_sigma),
 #endif
+        cmocka_unit_test(test_gyro_bias_jump_is_detected_and_reported),
         cmocka_unit_test(test_checkpoint_resume_is_bit_exact),
         cmocka_unit_test(test_checkpoint_corrupted_or_truncated_is_refused),
         cmocka_unit_test(test_bad_samples_rejected_and_counted),

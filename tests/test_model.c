@@ -167,7 +167,7 @@ static void run(const double *p_hat, const double u_hat[3], const double x0[3], 
         pr[i] = (sc_real_t)p_hat[i];
     }
     assert_int_equal(sc_model_comp(pr, &temps, &comp), SC_OK);
-    sc_model_acc_reset(&acc);
+    sc_model_acc_reset(&acc, (sc_real_t)(NSAMP * DT / 2));
     {
         /* the previous sample (same motion) under the same compensation */
         double dth[3], dv[3];
@@ -249,6 +249,7 @@ static void run(const double *p_hat, const double u_hat[3], const double x0[3], 
     env.dv_lsb = (sc_real_t)1e-6;
     {
         sc_real_t dvr[3] = {(sc_real_t)dvref[0], (sc_real_t)dvref[1], (sc_real_t)dvref[2]};
+        assert_int_equal(sc_model_acc_finish(&acc), SC_OK);
         assert_int_equal(sc_model_build(&acc, &comp, &temps, &env, dvr, &o->rows), SC_OK);
     }
 }

@@ -21,9 +21,9 @@
  *
  * Timing (instructions, Cortex-M4F float32 -O2 under QEMU, 41 states;
  * `make target-bench` reprints them): sc_push_imu does intake, compensation,
- * strapdown and the model's sums, about 1,900 per sample; the sample that
+ * strapdown and the model's sums, about 1,450 per sample; the sample that
  * closes an interval (every filter_period_us) also latches it and applies
- * the feedback, about 10,000; a sample after a short gap bridges up to
+ * the feedback, about 11,700; a sample after a short gap bridges up to
  * max_bridge (5) missing samples, so at most about 6x that. sc_step does the
  * filter cycle (rows, structured time update, three measurement updates),
  * about 75,000 (66,000 at -Os). sc_push_temperature about 900. If the caller is late and the latch is still
@@ -74,7 +74,8 @@
 #define SC_GROUP_GYRO_SCALE_TC 0x080u
 #define SC_GROUP_GYRO_BIAS_TDOT 0x100u
 #define SC_GROUP_GYRO_GSENS 0x200u
-#define SC_GROUP_ALL 0x3FFu
+#define SC_GROUP_LEVER 0x400u
+#define SC_GROUP_ALL 0x7FFu
 
 typedef struct {
     sc_grade_t grade;           /* nominal a priori model (MODEL.md) */
@@ -96,10 +97,10 @@ typedef struct {
     sc_real_t acc_vrw;          /* (m/s)/sqrt(s) */
     sc_real_t gate_chi2;        /* innovation gate per component (default 25 = 5 sigma) */
     int gyrocompass;            /* 1: initial azimuth from the Earth rate (nav) */
-    int32_t align_s;            /* static time needed before the filter starts (default 10) */
+    int32_t align_s;            /* static time needed before the filter starts, 1..3600 s (default 10) */
     int32_t max_bridge;         /* lost samples bridged by interpolation (default 5) */
-    sc_real_t max_rate;         /* rad/s, larger increments are absurd (default 20) */
-    sc_real_t max_accel;        /* m/s^2, larger increments are absurd (default 200) */
+    sc_real_t max_rate;         /* rad/s, larger increments are absurd (default 20; 0 < . < 1e4) */
+    sc_real_t max_accel;        /* m/s^2, larger increments are absurd (default 200; 0 < . < 1e5) */
     sc_thermal_config_t thermal;
 } sc_config_t;
 
@@ -127,7 +128,19 @@ typedef struct {
     uint32_t numeric_errors;    /* filter operations refused (health) */
     uint32_t temp_substituted;  /* cycles where a temperature channel was substituted */
     uint32_t no_temperature;    /* cycles without any valid temperature: propagated only */
+    uint32_t reinflations;      /* covariance re-inflated or frame states reset (health) */
 } sc_counters_t;
+
+/* What the filter's own statistics say about the result (sc_step). */
+typedef enum {
+    SC_HEALTH_OK = 0,           /* innovations consistent with the covariance */
+    SC_HEALTH_RECOVERING = 1,   /* re-inflated within the last SC_HEALTH_NIS_WINDOW
+                                   measurements: sigmas larger, estimates settling */
+    SC_HEALTH_DIVERGED = 2      /* re-inflated more than SC_HEALTH_MAX_REINFLATIONS
+                                   times: the model does not fit this unit (wrong
+                                   grade or noise densities, a sensor fault); do
+                                   not use the result */
+} sc_health_t;
 
 typedef enum {
     SC_PHASE_WAIT_STATIC = 0,   /* waiting for a static period to align */
@@ -148,6 +161,8 @@ typedef struct {
     sc_real_t earth_h[2];           /* horizontal Earth rate in the computed frame, rad/s */
     sc_real_t earth_sigma[2];
     sc_counters_t counters;
+    sc_health_t health;
+    sc_real_t nis;                  /* mean nu^2/s over the recent measurements (expected 1) */
     sc_thermal_stats_t thermal;
 } sc_result_t;
 
@@ -193,6 +208,10 @@ typedef struct {
     sc_model_temps_t temps_latched;
     sc_comp_t comp_latched;
     sc_real_t u_hat_latched[3];
+    /* health */
+    sc_real_t nis;                  /* running mean of nu^2/s */
+    int32_t reject_run;             /* gated measurements in a row */
+    uint32_t meas_at_reinflation;   /* meas_used + meas_rejected then */
     sc_counters_t cnt;
 } sc_calib_t;
 
@@ -242,7 +261,7 @@ sc_status_t sc_compensate(const sc_coeffs_t *k, const sc_real_t dtheta_lsb,
 
 /* Checkpoint: the whole state, versioned, with a CRC-32. */
 #define SC_CHECKPOINT_MAGIC 0x53434B50u /* "SCKP" */
-#define SC_CHECKPOINT_VERSION 1u
+#define SC_CHECKPOINT_VERSION 2u
 size_t sc_checkpoint_size(void);
 /* Writes sc_checkpoint_size() bytes; SC_E_ARG if cap is smaller. */
 sc_status_t sc_checkpoint_save(const sc_calib_t *c, uint8_t *buf, size_t cap, size_t *len);

@@ -36,6 +36,34 @@
 #define SC_N_STATES \
     (SC_N_BASE_STATES + 3 * (SC_WITH_LEVER) + 9 * (SC_WITH_GSENS))
 
+/* Filter health (sc_step, docs/RELIABILITY.md "Filter health"). The mean of
+ * the normalised innovation squared nu^2/s is tracked over about
+ * SC_HEALTH_NIS_WINDOW scalar measurements (expected 1; each term clipped
+ * at SC_HEALTH_NIS_CLIP so that one outlier cannot trip it). Above
+ * SC_HEALTH_NIS_MAX, or after SC_HEALTH_REJECT_RUN gated measurements in a
+ * row, the covariance is re-inflated; after SC_HEALTH_MAX_REINFLATIONS the
+ * result reports SC_HEALTH_DIVERGED. An attitude error estimate beyond
+ * SC_HEALTH_ATT_MAX_MRAD (the small-angle model is then off by more than
+ * 0.7 %) re-initialises the frame states. */
+#ifndef SC_HEALTH_NIS_WINDOW
+#define SC_HEALTH_NIS_WINDOW 300
+#endif
+#ifndef SC_HEALTH_NIS_CLIP
+#define SC_HEALTH_NIS_CLIP 100
+#endif
+#ifndef SC_HEALTH_NIS_MAX
+#define SC_HEALTH_NIS_MAX 4
+#endif
+#ifndef SC_HEALTH_REJECT_RUN
+#define SC_HEALTH_REJECT_RUN 30
+#endif
+#ifndef SC_HEALTH_MAX_REINFLATIONS
+#define SC_HEALTH_MAX_REINFLATIONS 3
+#endif
+#ifndef SC_HEALTH_ATT_MAX_MRAD
+#define SC_HEALTH_ATT_MAX_MRAD 200
+#endif
+
 /* Largest state dimension the U-D routines accept (storage is sized by it). */
 #ifndef SC_UD_NMAX
 #define SC_UD_NMAX SC_N_STATES

@@ -23,7 +23,7 @@
  * x(t1) - int (t1 - t)/T C' dw dt: that correction (Bh below) keeps the
  * interval-averaged measurement free of a half-interval lag.
  *
- * Cost: sc_model_acc_sample is about 100 multiply-adds (base groups);
+ * Cost: sc_model_acc_sample is 63 multiply-adds (base groups);
  * sc_model_build is O(n) with small constants. No state, no allocation.
  */
 #ifndef SC_MODEL_H
@@ -78,13 +78,24 @@ void sc_model_correction(const sc_comp_t *c, const sc_real_t dtheta_raw[3],
 void sc_model_comp_rate(const sc_comp_t *c, const sc_real_t dtheta_raw[3], sc_real_t dt_s,
                         sc_real_t w[3]);
 
-/* Per-interval sums. */
+/* Per-interval sums. While an interval runs, the sums of its two halves
+ * (split at `split` s from its start, normally half the filter period) are
+ * kept apart: G0, G1 (and A1 with the g-sensitivity group) hold the first
+ * half's, G0t, G1t (A1t) the second half's. sc_model_acc_finish turns them
+ * into each sum's total (G0, G1, A1) and its first moment in time
+ * (G0t = sum C' dt tau, tau the time of the sample's midpoint since the
+ * interval start, and so on), the moment from a fit linear in time over
+ * the interval. Done this way the per-sample work is 63 multiply-adds
+ * instead of 99; the moments are needed only for the half-interval term
+ * Bh, see there for what the fit costs in accuracy. */
 typedef struct {
     sc_real_t T;          /* interval length so far, s */
+    sc_real_t T1;         /* of which in the first half, s */
+    sc_real_t split;      /* start of the second half, s from the interval start */
     sc_real_t G0[9];      /* sum C' dt                        (b -> c) */
     sc_real_t G1[27];     /* G1[3*(3l+j)+r] = sum C'[r][l] dtheta_j */
-    sc_real_t G0t[9];     /* sum C' dt tau     (tau = time since interval start) */
-    sc_real_t G1t[27];    /* sum C'[r][l] dtheta_j tau */
+    sc_real_t G0t[9];     /* sum C' dt tau                    (when finished) */
+    sc_real_t G1t[27];    /* sum C'[r][l] dtheta_j tau        (when finished) */
     sc_real_t A1[27];     /* A1[3*(3l+j)+r] = sum C'[r][l] dv_j */
 #if SC_WITH_GSENS
     sc_real_t A1t[27];
@@ -94,15 +105,22 @@ typedef struct {
     sc_real_t w_prev[3];  /* previous sample's rate, rad/s (kept across intervals) */
 #endif
     int32_t n;            /* samples in the interval */
+    int32_t finished;     /* sc_model_acc_finish done: totals and moments */
 } sc_model_acc_t;
 
-/* Clears the sums of a new interval (the lever group's previous rate is kept). */
-void sc_model_acc_reset(sc_model_acc_t *a);
+/* Clears the sums of a new interval whose second half starts split_s after
+ * its start (the lever group's previous rate is kept). */
+void sc_model_acc_reset(sc_model_acc_t *a, sc_real_t split_s);
 
 /* Adds one sample: C' at the sample's midpoint, compensated increments,
- * dt_s its length. */
+ * dt_s its length. Not after sc_model_acc_finish. */
 void sc_model_acc_sample(sc_model_acc_t *a, const sc_real_t C[9],
                          const sc_real_t dtheta[3], const sc_real_t dv[3], sc_real_t dt_s);
+
+/* Ends the interval's sums: halves -> totals and moments. If a half is
+ * empty (an interval shorter than the split) the moments take the sums as
+ * constant over the interval. SC_E_STATE if empty or already finished. */
+sc_status_t sc_model_acc_finish(sc_model_acc_t *a);
 
 /* The rows of one filter cycle. phi_top is row-major 3 x n: the attitude
  * rows of the transition matrix over the interval, [A | B] with
@@ -126,8 +144,9 @@ typedef struct {
     sc_real_t dv_lsb;       /* m/s per count (quantisation noise of the mean) */
 } sc_model_env_t;
 
-/* Builds A, B, H, z, r for the interval in `a` with velocity increment
- * dv_ref (computed frame, m/s). SC_E_STATE for an empty interval,
+/* Builds A, B, H, z, r for the interval in `a` (finished) with velocity
+ * increment dv_ref (computed frame, m/s). SC_E_STATE for an empty or
+ * unfinished interval,
  * SC_E_NAN for non-finite inputs. */
 sc_status_t sc_model_build(const sc_model_acc_t *a, const sc_comp_t *c,
                            const sc_model_temps_t *t, const sc_model_env_t *env,

@@ -105,9 +105,9 @@
  * the test's cone).
  *
  * COST (callgrind, x86-64, -O2, float build; Thumb-2 is said to be within
- * about 10%): sc_strapdown_step about 635 instructions (569 instructions
- * in its Cortex-M4F code, straight-line), a fold about 2.6 thousand (once
- * per 10 samples: about 260 per sample). No loop depends on data except
+ * about 10%): sc_strapdown_step about 575 instructions (straight-line),
+ * a fold about 3.5 thousand (once per 10 samples: about 350 per sample;
+ * its float-float series are compiled for size, lib/src/sc_attr.h). No loop depends on data except
  * the angle halving of a fold above 0.5 rad. Stack: about 140 bytes in
  * sc_strapdown_step, 400 with a fold (arm-none-eabi-gcc -fstack-usage).
  *
@@ -227,10 +227,13 @@ sc_status_t sc_strapdown_init(sc_strapdown_t *sd, const sc_strapdown_config_t *c
  * mid time to the sample end is dtheta/2 + (dtheta - dtheta_prev)/8, not
  * just dtheta/2. It is the matrix that projects this sample's increments:
  * C_mid dv is the integral of C f dt to first order (VELOCITY has the rest).
- * Float accuracy (~1e-7 rad), not accumulated.
+ * Float accuracy (~1e-7 rad), not accumulated. C_mid is written only on
+ * success and may be the caller's matrix of the previous sample. The
+ * corrected increments this sample used (counts x LSB + correction) are
+ * left in sd->dtheta_prev and sd->dv_prev until the next call.
  *
- * Cost: about 635 instructions (see COST above); when a fold is due inside
- * a long interval (see FOLDS), that call also does the fold (~2.6k).
+ * Cost: about 575 instructions (see COST above); when a fold is due inside
+ * a long interval (see FOLDS), that call also does the fold (~3.5k).
  * Errors, each leaving *sd untouched: SC_E_ARG for a NULL pointer (other
  * than C_mid) or dt_us outside 1..SC_STRAPDOWN_MAX_DT_US (zero, negative,
  * or a gap: the intake should restart the integrator after a gap);

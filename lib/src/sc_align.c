@@ -1,9 +1,11 @@
 /* sc_align.c - static detection and coarse levelling (see sc_align.h). */
+#include <stdbool.h>
 #include <string.h>
 #include "sc_align.h"
 #include "sc_math.h"
+#include "sc_attr.h"
 
-sc_status_t sc_align_init(sc_align_t *a, const sc_align_cfg_t *cfg)
+SC_COLD sc_status_t sc_align_init(sc_align_t *a, const sc_align_cfg_t *cfg)
 {
     if (a == NULL || cfg == NULL) {
         return SC_E_ARG;
@@ -13,7 +15,7 @@ sc_status_t sc_align_init(sc_align_t *a, const sc_align_cfg_t *cfg)
         || !(cfg->gravity > SC_R(0.0)) || !(cfg->rate_thr > SC_R(0.0))) {
         return SC_E_ARG;
     }
-    memset(a, 0, sizeof *a);
+    (void)memset(a, 0, sizeof *a);
     a->cfg = *cfg;
     return SC_OK;
 }
@@ -21,7 +23,7 @@ sc_status_t sc_align_init(sc_align_t *a, const sc_align_cfg_t *cfg)
 void sc_align_restart(sc_align_t *a)
 {
     sc_align_cfg_t cfg = a->cfg;
-    memset(a, 0, sizeof *a);
+    (void)memset(a, 0, sizeof *a);
     a->cfg = cfg;
 }
 
@@ -44,7 +46,7 @@ sc_status_t sc_align_push(sc_align_t *a, const int32_t dtheta[3], const int32_t 
     {
         const sc_real_t T = a->cfg.dt_s * (sc_real_t)a->blk_n;
         sc_real_t w[3], f[3], d[3], fn;
-        int stat;
+        bool stat;
         for (i = 0; i < 3; i++) {
             w[i] = (sc_real_t)a->blk_dth[i] * a->cfg.dtheta_lsb / T;
             f[i] = (sc_real_t)a->blk_dv[i] * a->cfg.dv_lsb / T;
@@ -62,8 +64,8 @@ sc_status_t sc_align_push(sc_align_t *a, const int32_t dtheta[3], const int32_t 
             a->run_samples += a->blk_n;
             a->run_blocks++;
         } else {
-            memset(a->run_dth, 0, sizeof a->run_dth);
-            memset(a->run_dv, 0, sizeof a->run_dv);
+            (void)memset(a->run_dth, 0, sizeof a->run_dth);
+            (void)memset(a->run_dv, 0, sizeof a->run_dv);
             a->run_samples = 0;
             a->run_blocks = 0;
         }
@@ -71,15 +73,15 @@ sc_status_t sc_align_push(sc_align_t *a, const int32_t dtheta[3], const int32_t 
             a->prev_f[i] = f[i];
         }
         a->has_prev = 1;
-        memset(a->blk_dth, 0, sizeof a->blk_dth);
-        memset(a->blk_dv, 0, sizeof a->blk_dv);
+        (void)memset(a->blk_dth, 0, sizeof a->blk_dth);
+        (void)memset(a->blk_dv, 0, sizeof a->blk_dv);
         a->blk_n = 0;
         *ready = a->run_blocks >= a->cfg.blocks_needed;
     }
     return SC_OK;
 }
 
-sc_status_t sc_align_means(const sc_align_t *a, sc_real_t w_mean[3], sc_real_t f_mean[3])
+SC_COLD sc_status_t sc_align_means(const sc_align_t *a, sc_real_t w_mean[3], sc_real_t f_mean[3])
 {
     sc_real_t T;
     int i;
@@ -97,7 +99,7 @@ sc_status_t sc_align_means(const sc_align_t *a, sc_real_t w_mean[3], sc_real_t f
     return SC_OK;
 }
 
-static int normalize3(sc_real_t v[3], sc_real_t min_norm)
+SC_COLD static int normalize3(sc_real_t v[3], sc_real_t min_norm)
 {
     const sc_real_t n = sc_vec3_norm(v);
     if (!(n > min_norm) || !sc_isfinite(n)) {
@@ -109,7 +111,7 @@ static int normalize3(sc_real_t v[3], sc_real_t min_norm)
     return 1;
 }
 
-sc_status_t sc_align_level(const sc_real_t f_mean[3], const sc_real_t w_mean[3],
+SC_COLD sc_status_t sc_align_level(const sc_real_t f_mean[3], const sc_real_t w_mean[3],
                            int gyrocompass, sc_real_t q_out[4])
 {
     sc_real_t up[3], east[3], north[3], C[9];
@@ -123,7 +125,7 @@ sc_status_t sc_align_level(const sc_real_t f_mean[3], const sc_real_t w_mean[3],
     if (!normalize3(up, SC_R(1.0))) {
         return SC_E_STATE;
     }
-    if (gyrocompass) {
+    if (gyrocompass != 0) {
         /* w = Omega (cos phi N + sin phi U): w x U = Omega cos phi E */
         sc_vec3_cross(w_mean, up, east);
         if (!normalize3(east, SC_R(1e-6))) {

@@ -19,6 +19,7 @@
 #include "sc_calib.h"
 #include "sc_crc.h"
 #include "sc_math.h"
+#include "sc_attr.h"
 
 #define NS SC_N_STATES
 #define MRAD SC_R(1e-3)
@@ -26,14 +27,14 @@
 
 /* ---------------------------------------------------------------- config */
 
-sc_status_t sc_config_default(sc_config_t *cfg, sc_grade_t grade)
+SC_COLD sc_status_t sc_config_default(sc_config_t *cfg, sc_grade_t grade)
 {
     sc_grade_noise_t nz;
     int i;
     if (cfg == NULL || sc_grade_noise(grade, &nz) != SC_OK) {
         return SC_E_ARG;
     }
-    memset(cfg, 0, sizeof *cfg);
+    (void)memset(cfg, 0, sizeof *cfg);
     cfg->grade = grade;
     cfg->sample_rate_hz = SC_R(100.0);
     cfg->dtheta_lsb = (sc_real_t)1e-7;
@@ -72,15 +73,16 @@ size_t sc_calib_sizeof(void)
 /* Which group a parameter state belongs to (bit of SC_GROUP_*). */
 static uint32_t group_of(int k)
 {
-    if (k < SC_X_ACC_GAMMA) return SC_GROUP_ACC_BIAS;
-    if (k < SC_X_GYRO_BIAS) return SC_GROUP_ACC_GAMMA;
-    if (k < SC_X_GYRO_THETA) return SC_GROUP_GYRO_BIAS;
-    if (k < SC_X_ACC_BIAS_TC) return SC_GROUP_GYRO_THETA;
-    if (k < SC_X_ACC_SCALE_TC) return SC_GROUP_ACC_BIAS_TC;
-    if (k < SC_X_GYRO_BIAS_TC) return SC_GROUP_ACC_SCALE_TC;
-    if (k < SC_X_GYRO_SCALE_TC) return SC_GROUP_GYRO_BIAS_TC;
-    if (k < SC_X_GYRO_BIAS_TDOT) return SC_GROUP_GYRO_SCALE_TC;
-    if (k < SC_X_END_BASE) return SC_GROUP_GYRO_BIAS_TDOT;
+    if (k < SC_X_ACC_GAMMA) { return SC_GROUP_ACC_BIAS; }
+    if (k < SC_X_GYRO_BIAS) { return SC_GROUP_ACC_GAMMA; }
+    if (k < SC_X_GYRO_THETA) { return SC_GROUP_GYRO_BIAS; }
+    if (k < SC_X_ACC_BIAS_TC) { return SC_GROUP_GYRO_THETA; }
+    if (k < SC_X_ACC_SCALE_TC) { return SC_GROUP_ACC_BIAS_TC; }
+    if (k < SC_X_GYRO_BIAS_TC) { return SC_GROUP_ACC_SCALE_TC; }
+    if (k < SC_X_GYRO_SCALE_TC) { return SC_GROUP_GYRO_BIAS_TC; }
+    if (k < SC_X_GYRO_BIAS_TDOT) { return SC_GROUP_GYRO_SCALE_TC; }
+    if (k < SC_X_END_BASE) { return SC_GROUP_GYRO_BIAS_TDOT; }
+    if (k < SC_X_AFTER_LEVER) { return SC_GROUP_LEVER; }
     return SC_GROUP_GYRO_GSENS;
 }
 
@@ -91,7 +93,7 @@ static int estimated(const sc_calib_t *c, int k)
 
 /* ------------------------------------------------------------------ init */
 
-sc_status_t sc_init(sc_calib_t *c, const sc_config_t *cfg)
+SC_COLD sc_status_t sc_init(sc_calib_t *c, const sc_config_t *cfg)
 {
     sc_align_cfg_t ac;
     sc_real_t var[NS];
@@ -105,7 +107,9 @@ sc_status_t sc_init(sc_calib_t *c, const sc_config_t *cfg)
         || !(cfg->dtheta_lsb > SC_R(0.0)) || !(cfg->dv_lsb > SC_R(0.0))
         || !(cfg->gravity > SC_R(1.0)) || !(cfg->gravity < SC_R(20.0))
         || !(sc_fabs(cfg->latitude_rad) <= SC_R(1.5707964))
-        || cfg->filter_period_us < 1000 || cfg->align_s < 1 || cfg->max_bridge < 0
+        || cfg->filter_period_us < 1000 || cfg->align_s < 1 || cfg->align_s > 3600
+        || !(cfg->max_rate > SC_R(0.0)) || !(cfg->max_rate < SC_R(1e4))
+        || !(cfg->max_accel > SC_R(0.0)) || !(cfg->max_accel < SC_R(1e5)) || cfg->max_bridge < 0
         || cfg->max_bridge > SC_MAX_BRIDGE || !sc_isfinite(cfg->dtheta_lsb)
         || !sc_isfinite(cfg->dv_lsb) || !sc_isfinite(cfg->temp_lsb_c)
         || !(cfg->gate_chi2 >= SC_R(0.0)) || !sc_isfinite(cfg->t_ref_c)
@@ -118,8 +122,9 @@ sc_status_t sc_init(sc_calib_t *c, const sc_config_t *cfg)
             return SC_E_ARG;
         }
     }
-    memset(c, 0, sizeof *c);
+    (void)memset(c, 0, sizeof *c);
     c->cfg = *cfg;
+    c->nis = SC_R(1.0);
     dt = SC_R(1.0) / cfg->sample_rate_hz;
     c->nominal_dt_us = (int32_t)(SC_R(1e6) * dt + SC_R(0.5));
     {
@@ -171,6 +176,12 @@ sc_status_t sc_init(sc_calib_t *c, const sc_config_t *cfg)
 
 /* -------------------------------------------------------------- helpers */
 
+/* The interval sums' split: half the filter period. */
+static sc_real_t acc_split(const sc_calib_t *c)
+{
+    return (sc_real_t)c->cfg.filter_period_us * SC_R(0.5e-6);
+}
+
 static void query_temps(sc_calib_t *c, int64_t t_us, sc_model_temps_t *t)
 {
     sc_thermal_out_t o;
@@ -220,14 +231,14 @@ static sc_status_t start_interval(sc_calib_t *c, int64_t t_us)
         }
     }
 #endif
-    sc_model_acc_reset(&c->acc);
+    sc_model_acc_reset(&c->acc, acc_split(c));
     c->interval_start_us = t_us;
     return SC_OK;
 }
 
 /* The frame states (attitude, Earth rate) get fresh, uncorrelated a priori
  * variances; the parameters keep theirs. */
-static sc_status_t reset_frame_states(sc_calib_t *c)
+SC_COLD static sc_status_t reset_frame_states(sc_calib_t *c)
 {
     sc_real_t var[SC_N_NAV];
     int i;
@@ -238,7 +249,7 @@ static sc_status_t reset_frame_states(sc_calib_t *c)
     return sc_ud_reset_leading(&c->ud, SC_N_NAV, var);
 }
 
-static sc_status_t do_align(sc_calib_t *c, int64_t t_us)
+SC_COLD static sc_status_t do_align(sc_calib_t *c, int64_t t_us)
 {
     sc_strapdown_config_t sc;
     sc_real_t w[3], f[3], wc[3], fc[3], q[4], e[3];
@@ -292,12 +303,12 @@ static sc_status_t do_align(sc_calib_t *c, int64_t t_us)
     if (st != SC_OK) {
         return st;
     }
-    memset(c->C_prev, 0, sizeof c->C_prev);
+    (void)memset(c->C_prev, 0, sizeof c->C_prev);
     sc_quat_to_dcm(q, c->C_prev);
-    if (c->pending) {
+    if (c->pending != 0) {
         /* the latched interval is dropped: what was applied at its latch
          * (the whole mean) must not be applied again */
-        memset(c->x, 0, sizeof c->x);
+        (void)memset(c->x, 0, sizeof c->x);
         c->cnt.late_cycles++;
     }
     c->phase = SC_PHASE_RUNNING;
@@ -305,12 +316,12 @@ static sc_status_t do_align(sc_calib_t *c, int64_t t_us)
     return start_interval(c, t_us);
 }
 
-static void realign(sc_calib_t *c)
+SC_COLD static void realign(sc_calib_t *c)
 {
     c->cnt.realignments++;
     c->phase = SC_PHASE_WAIT_STATIC;
     sc_align_restart(&c->align);
-    sc_model_acc_reset(&c->acc);
+    sc_model_acc_reset(&c->acc, acc_split(c));
 }
 
 /* Feedback of the filter's mean at an interval boundary (see top). The
@@ -341,8 +352,8 @@ static sc_status_t integrate(sc_calib_t *c, const int32_t dth[3], const int32_t 
                              int32_t dt_us)
 {
     const sc_real_t dt = (sc_real_t)dt_us * SC_R(1e-6);
-    sc_real_t raw_th[3], raw_v[3], cth[3], cv[3], du[3], v[3], av[3], Cm[9];
-    sc_real_t th_c[3], v_c[3];
+    const sc_real_t *const P = c->C_prev;
+    sc_real_t raw_th[3], raw_v[3], cth[3], cv[3], du[3], v[3];
     sc_status_t st;
     int i;
     for (i = 0; i < 3; i++) {
@@ -353,25 +364,22 @@ static sc_status_t integrate(sc_calib_t *c, const int32_t dth[3], const int32_t 
     sc_model_correction(&c->comp, raw_th, raw_v, dt, c->w_prev, cth, cv);
     /* The integrator removes u_sd; the filter's Earth rate is u_hat: the
      * difference enters as a body rate -C'^T du, C' predicted to this
-     * sample's middle as C_prev (I + [dtheta x]). */
-    sc_mat3_tmul_vec(c->C_prev, du, v);
-    sc_vec3_cross(raw_th, v, av);
+     * sample's middle as C_prev (I + [dtheta x]):
+     * -(I - [dtheta x]) C_prev^T du. */
     for (i = 0; i < 3; i++) {
-        cth[i] -= (v[i] - av[i]) * dt;
+        v[i] = P[i] * du[0] + P[3 + i] * du[1] + P[6 + i] * du[2];
     }
-    st = sc_strapdown_step(&c->sd, dth, cth, dv, cv, dt_us, Cm);
+    cth[0] -= (v[0] - (raw_th[1] * v[2] - raw_th[2] * v[1])) * dt;
+    cth[1] -= (v[1] - (raw_th[2] * v[0] - raw_th[0] * v[2])) * dt;
+    cth[2] -= (v[2] - (raw_th[0] * v[1] - raw_th[1] * v[0])) * dt;
+    /* C' of this sample's middle replaces C_prev; the corrected increments
+     * the integrator used are left in sd.dtheta_prev and sd.dv_prev */
+    st = sc_strapdown_step(&c->sd, dth, cth, dv, cv, dt_us, c->C_prev);
     if (st != SC_OK) {
         c->cnt.numeric_errors++;
         return st;
     }
-    for (i = 0; i < 9; i++) {
-        c->C_prev[i] = Cm[i];
-    }
-    for (i = 0; i < 3; i++) {
-        th_c[i] = raw_th[i] + cth[i];
-        v_c[i] = raw_v[i] + cv[i];
-    }
-    sc_model_acc_sample(&c->acc, Cm, th_c, v_c, dt);
+    sc_model_acc_sample(&c->acc, c->C_prev, c->sd.dtheta_prev, c->sd.dv_prev, dt);
     c->duration_s += dt;
     return SC_OK;
 }
@@ -383,7 +391,7 @@ static void maybe_close_interval(sc_calib_t *c, int64_t t_us)
     if (t_us - c->interval_start_us < (int64_t)c->cfg.filter_period_us) {
         return;
     }
-    if (c->pending) {
+    if (c->pending != 0) {
         c->cnt.late_cycles++;
         return; /* the interval grows; nothing is lost */
     }
@@ -398,6 +406,7 @@ static void maybe_close_interval(sc_calib_t *c, int64_t t_us)
         return;
     }
     c->acc_latched = c->acc;
+    (void)sc_model_acc_finish(&c->acc_latched); /* if empty, sc_step refuses it */
     c->comp_latched = c->comp;
     c->temps_latched = c->temps;
     c->dv_ref_latched[0] = iv.dv_ref[0];
@@ -407,15 +416,19 @@ static void maybe_close_interval(sc_calib_t *c, int64_t t_us)
     c->u_hat_latched[1] = c->u_hat[1];
     c->u_hat_latched[2] = c->u_hat[2];
     c->temps_missing_latched = c->temps_missing;
-    if (c->temps_missing) {
+    if (c->temps_missing != 0) {
         c->cnt.no_temperature++;
-    } else if (c->temps_substituted) {
+    } else if (c->temps_substituted != 0) {
         c->cnt.temp_substituted++;
+    } else {
+        /* every temperature measured: nothing to count */
     }
     /* apply what the filter knows now; the latched interval remembers it */
     apply_feedback(c);
     c->pending = 1;
-    (void)start_interval(c, t_us);
+    if (start_interval(c, t_us) != SC_OK) {
+        realign(c); /* counted there (numeric_errors): the sums are not to be trusted */
+    }
 }
 
 /* ---------------------------------------------------------------- intake */
@@ -434,7 +447,7 @@ static int absurd(const sc_calib_t *c, const int32_t dth[3], const int32_t dv[3]
 
 /* Bridges n missing samples with the mean of the neighbours' increments
  * and inflates the attitude variance by what that may miss. */
-static void bridge(sc_calib_t *c, int32_t n, const int32_t dth[3], const int32_t dv[3])
+SC_COLD static void bridge(sc_calib_t *c, int32_t n, const int32_t dth[3], const int32_t dv[3])
 {
     int32_t bth[3], bv[3], k;
     sc_real_t dmax = SC_R(0.0), q;
@@ -456,7 +469,7 @@ static void bridge(sc_calib_t *c, int32_t n, const int32_t dth[3], const int32_t
             maybe_close_interval(c, c->last_utime_us);
         } else {
             int ready;
-            (void)sc_align_push(&c->align, bth, bv, &ready);
+            (void)sc_align_push(&c->align, bth, bv, &ready); /* SC_E_ARG only: args valid */
         }
         c->cnt.bridged++;
     }
@@ -481,7 +494,7 @@ sc_status_t sc_push_imu(sc_calib_t *c, int64_t utime_us, int32_t seq,
         return SC_E_ARG;
     }
     c->cnt.samples++;
-    if (c->have_last) {
+    if (c->have_last != 0) {
         dseq = (int32_t)((uint32_t)seq - (uint32_t)c->last_seq);
         if (dseq == 0) {
             c->cnt.rej_duplicate++;
@@ -500,7 +513,7 @@ sc_status_t sc_push_imu(sc_calib_t *c, int64_t utime_us, int32_t seq,
         c->rej_since_good++;
         return SC_E_REJECTED; /* counted; the next good sample bridges it */
     }
-    if (absurd(c, dtheta_counts, dv_counts)) {
+    if (absurd(c, dtheta_counts, dv_counts) != 0) {
         c->cnt.rej_range++;
         c->rej_since_good++;
         return SC_E_REJECTED;
@@ -558,8 +571,8 @@ sc_status_t sc_push_imu(sc_calib_t *c, int64_t utime_us, int32_t seq,
     c->cnt.used++;
     if (c->phase == SC_PHASE_WAIT_STATIC) {
         int ready = 0;
-        (void)sc_align_push(&c->align, dtheta_counts, dv_counts, &ready);
-        if (ready) {
+        (void)sc_align_push(&c->align, dtheta_counts, dv_counts, &ready); /* SC_E_ARG only */
+        if (ready != 0) {
             if (do_align(c, utime_us) != SC_OK) {
                 c->cnt.numeric_errors++;
                 sc_align_restart(&c->align);
@@ -590,6 +603,8 @@ int sc_pending(const sc_calib_t *c)
 }
 
 /* ----------------------------------------------------------- filter cycle */
+
+static void check_health(sc_calib_t *c);
 
 sc_status_t sc_step(sc_calib_t *c)
 {
@@ -673,21 +688,32 @@ sc_status_t sc_step(sc_calib_t *c)
             }
         }
     }
-    if (c->temps_missing_latched) {
+    if (c->temps_missing_latched != 0) {
         /* without a valid temperature and rate the temperature terms cannot
          * be modelled: the interval only propagates (counted at the latch as
          * no_temperature), so no estimate is taken from it */
         nmeas = 0;
     }
     for (i = 0; i < nmeas; i++) {
+        sc_real_t nu = SC_R(0.0), s = SC_R(1.0);
         st = sc_ud_bierman_update(&c->ud, c->x, &o->H[i * NS], o->z[i],
-                                  o->r_mg2, c->cfg.gate_chi2, NULL, NULL);
+                                  o->r_mg2, c->cfg.gate_chi2, &nu, &s);
         if (st == SC_OK) {
             c->cnt.meas_used++;
+            c->reject_run = 0;
         } else if (st == SC_E_REJECTED) {
             c->cnt.meas_rejected++;
+            c->reject_run++;
         } else {
             c->cnt.numeric_errors++;
+            continue;
+        }
+        {
+            sc_real_t q = nu * nu / s;
+            if (!(q < (sc_real_t)SC_HEALTH_NIS_CLIP)) {
+                q = (sc_real_t)SC_HEALTH_NIS_CLIP;
+            }
+            c->nis += (q - c->nis) * (SC_R(1.0) / (sc_real_t)SC_HEALTH_NIS_WINDOW);
         }
     }
     /* now relative to what was applied at the latch */
@@ -696,13 +722,67 @@ sc_status_t sc_step(sc_calib_t *c)
             c->x[i] -= x_applied[i];
         }
     }
+    check_health(c);
     c->cnt.cycles++;
     return SC_OK;
 }
 
+/* Divergence detection and recovery, after every cycle's updates.
+ * - A D element not finite and > 0 (cannot happen through the U-D
+ *   operations; a safety net against corrupted memory): it restarts from
+ *   its a priori variance.
+ * - Innovations too large for the covariance (mean nu^2/s above
+ *   SC_HEALTH_NIS_MAX over the window) or SC_HEALTH_REJECT_RUN gated
+ *   measurements in a row (the filter has locked itself out): P <- k P
+ *   with k the observed mean (at least 2, at most 100), i.e. all D scaled:
+ *   exact in U-D form, correlations kept. The mean restarts at 1, so the
+ *   next re-inflation needs a window of new evidence.
+ * - An attitude error estimate beyond SC_HEALTH_ATT_MAX_MRAD: the frame
+ *   states restart from their a priori variances (the parameters keep
+ *   theirs), as after a re-mount.
+ * Each is counted in reinflations; sc_get_result reports the health. */
+SC_COLD static void check_health(sc_calib_t *c)
+{
+    const uint32_t nmeas = c->cnt.meas_used + c->cnt.meas_rejected;
+    int i, bad = 0;
+    for (i = 0; i < NS; i++) {
+        if (!(c->ud.d[i] > SC_R(0.0)) || !sc_isfinite(c->ud.d[i])) {
+            c->ud.d[i] = c->cfg.sigma0[i] * c->cfg.sigma0[i];
+            bad = 1;
+        }
+    }
+    if (bad != 0) {
+        c->cnt.numeric_errors++;
+        c->cnt.reinflations++;
+        c->meas_at_reinflation = nmeas;
+    }
+    if (c->nis > (sc_real_t)SC_HEALTH_NIS_MAX || c->reject_run >= SC_HEALTH_REJECT_RUN) {
+        sc_real_t k = c->nis;
+        k = k < SC_R(2.0) ? SC_R(2.0) : (k > SC_R(100.0) ? SC_R(100.0) : k);
+        for (i = 0; i < NS; i++) {
+            c->ud.d[i] *= k;
+        }
+        c->nis = SC_R(1.0);
+        c->reject_run = 0;
+        c->cnt.reinflations++;
+        c->meas_at_reinflation = nmeas;
+    }
+    {
+        const sc_real_t a2 = c->x[SC_X_ATT] * c->x[SC_X_ATT] + c->x[SC_X_ATT + 1] * c->x[SC_X_ATT + 1]
+                             + c->x[SC_X_ATT + 2] * c->x[SC_X_ATT + 2];
+        if (!(a2 < (sc_real_t)SC_HEALTH_ATT_MAX_MRAD * (sc_real_t)SC_HEALTH_ATT_MAX_MRAD)) {
+            if (reset_frame_states(c) != SC_OK) {
+                c->cnt.numeric_errors++;
+            }
+            c->cnt.reinflations++;
+            c->meas_at_reinflation = nmeas;
+        }
+    }
+}
+
 /* --------------------------------------------------------------- results */
 
-sc_status_t sc_get_result(const sc_calib_t *c, sc_result_t *r)
+SC_COLD sc_status_t sc_get_result(const sc_calib_t *c, sc_result_t *r)
 {
     sc_real_t var[NS];
     sc_status_t st;
@@ -710,7 +790,7 @@ sc_status_t sc_get_result(const sc_calib_t *c, sc_result_t *r)
     if (c == NULL || r == NULL) {
         return SC_E_ARG;
     }
-    memset(r, 0, sizeof *r);
+    (void)memset(r, 0, sizeof *r);
     st = sc_ud_variances(&c->ud, var);
     if (st != SC_OK) {
         return st;
@@ -736,10 +816,20 @@ sc_status_t sc_get_result(const sc_calib_t *c, sc_result_t *r)
     r->t_ref_c = c->cfg.t_ref_c;
     r->duration_s = c->duration_s;
     r->counters = c->cnt;
+    r->nis = c->nis;
+    if (c->cnt.reinflations > (uint32_t)SC_HEALTH_MAX_REINFLATIONS) {
+        r->health = SC_HEALTH_DIVERGED;
+    } else if (c->cnt.reinflations > 0u
+               && c->cnt.meas_used + c->cnt.meas_rejected - c->meas_at_reinflation
+                      < (uint32_t)SC_HEALTH_NIS_WINDOW) {
+        r->health = SC_HEALTH_RECOVERING;
+    } else {
+        r->health = SC_HEALTH_OK;
+    }
     return sc_thermal_get_stats(&c->thermal, &r->thermal);
 }
 
-sc_status_t sc_coeffs_from_calib(const sc_calib_t *c, sc_coeffs_t *out)
+SC_COLD sc_status_t sc_coeffs_from_calib(const sc_calib_t *c, sc_coeffs_t *out)
 {
     int i;
     if (c == NULL || out == NULL) {
@@ -801,43 +891,44 @@ typedef struct {
  * right dimension, known phase and flags, D positive and finite, estimates
  * finite (a record written by a broken or foreign build is refused). The
  * buffer may be unaligned for sc_calib_t: fields are read with memcpy. */
-static int checkpoint_sane(const sc_calib_t *p)
+SC_COLD static int checkpoint_sane(const sc_calib_t *p)
 {
     const uint8_t *b = (const uint8_t *)(const void *)p;
     sc_real_t v;
     int32_t i32;
     int n, i;
-    memcpy(&n, b + offsetof(sc_calib_t, ud) + offsetof(sc_ud_t, n), sizeof n);
+    (void)memcpy(&n, b + offsetof(sc_calib_t, ud) + offsetof(sc_ud_t, n), sizeof n);
     if (n != SC_N_STATES) {
         return 0;
     }
-    memcpy(&i32, b + offsetof(sc_calib_t, pending), sizeof i32);
+    (void)memcpy(&i32, b + offsetof(sc_calib_t, pending), sizeof i32);
     if (i32 != 0 && i32 != 1) {
         return 0;
     }
     {
         sc_phase_t ph;
-        memcpy(&ph, b + offsetof(sc_calib_t, phase), sizeof ph);
+        (void)memcpy(&ph, b + offsetof(sc_calib_t, phase), sizeof ph);
         if (ph != SC_PHASE_WAIT_STATIC && ph != SC_PHASE_RUNNING) {
             return 0;
         }
     }
     for (i = 0; i < SC_N_STATES; i++) {
-        memcpy(&v, b + offsetof(sc_calib_t, ud) + offsetof(sc_ud_t, d) + (size_t)i * sizeof v,
+        (void)memcpy(&v, b + offsetof(sc_calib_t, ud) + offsetof(sc_ud_t, d) + (size_t)i * sizeof v,
                sizeof v);
         if (!sc_isfinite(v) || !(v > SC_R(0.0))) {
             return 0;
         }
-        memcpy(&v, b + offsetof(sc_calib_t, p) + (size_t)i * sizeof v, sizeof v);
+        (void)memcpy(&v, b + offsetof(sc_calib_t, p) + (size_t)i * sizeof v, sizeof v);
         if (!sc_isfinite(v)) {
             return 0;
         }
-        memcpy(&v, b + offsetof(sc_calib_t, x) + (size_t)i * sizeof v, sizeof v);
+        (void)memcpy(&v, b + offsetof(sc_calib_t, x) + (size_t)i * sizeof v, sizeof v);
         if (!sc_isfinite(v)) {
             return 0;
         }
     }
-    return 1;
+    (void)memcpy(&v, b + offsetof(sc_calib_t, nis), sizeof v);
+    return sc_isfinite(v) && v >= SC_R(0.0);
 }
 
 size_t sc_checkpoint_size(void)
@@ -845,7 +936,7 @@ size_t sc_checkpoint_size(void)
     return sizeof(ck_header_t) + sizeof(sc_calib_t);
 }
 
-sc_status_t sc_checkpoint_save(const sc_calib_t *c, uint8_t *buf, size_t cap, size_t *len)
+SC_COLD sc_status_t sc_checkpoint_save(const sc_calib_t *c, uint8_t *buf, size_t cap, size_t *len)
 {
     ck_header_t h;
     if (c == NULL || buf == NULL || cap < sc_checkpoint_size()) {
@@ -858,15 +949,15 @@ sc_status_t sc_checkpoint_save(const sc_calib_t *c, uint8_t *buf, size_t cap, si
     h.crc = 0u;
     h.crc = ~sc_crc32_update(sc_crc32_update(0xFFFFFFFFu, (const uint8_t *)&h, sizeof h),
                           (const uint8_t *)c, sizeof *c);
-    memcpy(buf, &h, sizeof h);
-    memcpy(buf + sizeof h, c, sizeof *c);
+    (void)memcpy(buf, &h, sizeof h);
+    (void)memcpy(buf + sizeof h, c, sizeof *c);
     if (len != NULL) {
         *len = sc_checkpoint_size();
     }
     return SC_OK;
 }
 
-sc_status_t sc_checkpoint_load(sc_calib_t *c, const uint8_t *buf, size_t len)
+SC_COLD sc_status_t sc_checkpoint_load(sc_calib_t *c, const uint8_t *buf, size_t len)
 {
     ck_header_t h;
     uint32_t crc, want;
@@ -876,7 +967,7 @@ sc_status_t sc_checkpoint_load(sc_calib_t *c, const uint8_t *buf, size_t len)
     if (len != sc_checkpoint_size()) {
         return SC_E_FORMAT;
     }
-    memcpy(&h, buf, sizeof h);
+    (void)memcpy(&h, buf, sizeof h);
     if (h.magic != SC_CHECKPOINT_MAGIC || h.version != SC_CHECKPOINT_VERSION
         || h.size != (uint32_t)sizeof(sc_calib_t) || h.build != CK_BUILD) {
         return SC_E_FORMAT;
@@ -891,6 +982,6 @@ sc_status_t sc_checkpoint_load(sc_calib_t *c, const uint8_t *buf, size_t len)
     if (!checkpoint_sane((const sc_calib_t *)(const void *)(buf + sizeof h))) {
         return SC_E_FORMAT; /* intact but not a state this library could be in */
     }
-    memcpy(c, buf + sizeof h, sizeof *c);
+    (void)memcpy(c, buf + sizeof h, sizeof *c);
     return SC_OK;
 }

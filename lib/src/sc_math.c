@@ -1,7 +1,8 @@
 /* sc_math.c - small fixed-size vector, matrix and quaternion helpers. */
 #include "sc_math.h"
+#include "sc_attr.h"
 
-const char *sc_status_str(sc_status_t s)
+SC_COLD const char *sc_status_str(sc_status_t s)
 {
     switch (s) {
     case SC_OK: return "SC_OK";
@@ -131,7 +132,7 @@ void sc_quat_rotate(const sc_real_t q[4], const sc_real_t v[3], sc_real_t out[3]
     sc_mat3_mul_vec(C, v, out);
 }
 
-sc_status_t sc_quat_from_dcm(const sc_real_t C[9], sc_real_t q[4])
+SC_COLD sc_status_t sc_quat_from_dcm(const sc_real_t C[9], sc_real_t q[4])
 {
     const sc_real_t tr = C[0] + C[4] + C[8];
     sc_real_t s;

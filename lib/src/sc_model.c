@@ -3,9 +3,12 @@
  * cycle. The equations are in sc_model.h and docs/MODEL-NOTES.md; this file
  * says how the sums turn into columns.
  */
+#include <stdbool.h>
 #include <string.h>
 #include "sc_model.h"
 #include "sc_math.h"
+
+#define ONE_THIRD (SC_R(1.0) / SC_R(3.0))
 
 
 #define NS SC_N_STATES
@@ -143,17 +146,18 @@ void sc_model_correction(const sc_comp_t *c, const sc_real_t dtheta_raw[3],
                          const sc_real_t dv_raw[3], sc_real_t dt_s, sc_real_t w_prev[3],
                          sc_real_t corr_dtheta[3], sc_real_t corr_dv[3])
 {
-    sc_real_t e[3];
+    const sc_real_t *const A = c->Ea, *const G = c->Eg;
     int i;
     /* dv^ = Ma (dv' - ba dt) = dv' + Ea dv' - (Ma ba) dt (lever effect below) */
-    sc_mat3_mul_vec(c->Ea, dv_raw, e);
     for (i = 0; i < 3; i++) {
-        corr_dv[i] = e[i] - c->mba[i] * dt_s;
+        corr_dv[i] = (A[3 * i] * dv_raw[0] + A[3 * i + 1] * dv_raw[1] + A[3 * i + 2] * dv_raw[2])
+                     - c->mba[i] * dt_s;
     }
     /* dtheta^ = Mg (dtheta' - bg dt - Gs dv^) = dtheta' + Eg dtheta' - (Mg bg) dt - Mg Gs dv^ */
-    sc_mat3_mul_vec(c->Eg, dtheta_raw, e);
     for (i = 0; i < 3; i++) {
-        corr_dtheta[i] = e[i] - c->mbg[i] * dt_s;
+        corr_dtheta[i] = (G[3 * i] * dtheta_raw[0] + G[3 * i + 1] * dtheta_raw[1]
+                          + G[3 * i + 2] * dtheta_raw[2])
+                         - c->mbg[i] * dt_s;
     }
 #if SC_WITH_GSENS
     {
@@ -190,7 +194,7 @@ void sc_model_correction(const sc_comp_t *c, const sc_real_t dtheta_raw[3],
 #endif
 }
 
-void sc_model_acc_reset(sc_model_acc_t *a)
+void sc_model_acc_reset(sc_model_acc_t *a, sc_real_t split_s)
 {
 #if SC_WITH_LEVER
     sc_real_t w[3];
@@ -198,60 +202,53 @@ void sc_model_acc_reset(sc_model_acc_t *a)
     for (i = 0; i < 3; i++) {
         w[i] = a->w_prev[i];
     }
-    memset(a, 0, sizeof *a);
+    (void)memset(a, 0, sizeof *a);
     for (i = 0; i < 3; i++) {
         a->w_prev[i] = w[i];
     }
 #else
-    memset(a, 0, sizeof *a);
+    (void)memset(a, 0, sizeof *a);
 #endif
+    a->split = split_s;
 }
 
 void sc_model_acc_sample(sc_model_acc_t *a, const sc_real_t C[9],
                          const sc_real_t dtheta[3], const sc_real_t dv[3], sc_real_t dt_s)
 {
     /* Everything read once into locals: the sums are stores into *a, which
-     * the compiler must otherwise assume may alias C, dtheta and dv. */
-    const sc_real_t tau = a->T + SC_R(0.5) * dt_s; /* sample midpoint */
-    const sc_real_t dtt = dt_s * tau;
-    sc_real_t c[9], w[3], wt[3], f[3];
+     * the compiler must otherwise assume may alias C, dtheta and dv. The
+     * half is chosen by the sample's midpoint. */
+    const bool first = a->T + SC_R(0.5) * dt_s < a->split;
+    sc_real_t *const g0 = first ? a->G0 : a->G0t;
+    sc_real_t *const g1 = first ? a->G1 : a->G1t;
+#if SC_WITH_GSENS
+    sc_real_t *const a1 = first ? a->A1 : a->A1t;
+#else
+    sc_real_t *const a1 = a->A1;
+#endif
+    sc_real_t c[9], w[3], f[3];
     int l, j, r;
     for (r = 0; r < 9; r++) {
         c[r] = C[r];
     }
     for (j = 0; j < 3; j++) {
         w[j] = dtheta[j];
-        wt[j] = dtheta[j] * tau;
         f[j] = dv[j];
     }
     for (r = 0; r < 9; r++) {
-        a->G0[r] += c[r] * dt_s;
-        a->G0t[r] += c[r] * dtt;
+        g0[r] += c[r] * dt_s;
     }
     for (l = 0; l < 3; l++) {
         const sc_real_t c0 = c[l], c1 = c[3 + l], c2 = c[6 + l]; /* column l of C' */
         for (j = 0; j < 3; j++) {
-            sc_real_t *g1 = &a->G1[3 * (3 * l + j)];
-            sc_real_t *g1t = &a->G1t[3 * (3 * l + j)];
-            sc_real_t *a1 = &a->A1[3 * (3 * l + j)];
-            g1[0] += c0 * w[j];
-            g1[1] += c1 * w[j];
-            g1[2] += c2 * w[j];
-            g1t[0] += c0 * wt[j];
-            g1t[1] += c1 * wt[j];
-            g1t[2] += c2 * wt[j];
-            a1[0] += c0 * f[j];
-            a1[1] += c1 * f[j];
-            a1[2] += c2 * f[j];
-#if SC_WITH_GSENS
-            {
-                sc_real_t *a1t = &a->A1t[3 * (3 * l + j)];
-                const sc_real_t ft = f[j] * tau;
-                a1t[0] += c0 * ft;
-                a1t[1] += c1 * ft;
-                a1t[2] += c2 * ft;
-            }
-#endif
+            sc_real_t *const p1 = &g1[3 * (3 * l + j)];
+            sc_real_t *const q1 = &a1[3 * (3 * l + j)];
+            p1[0] += c0 * w[j];
+            p1[1] += c1 * w[j];
+            p1[2] += c2 * w[j];
+            q1[0] += c0 * f[j];
+            q1[1] += c1 * f[j];
+            q1[2] += c2 * f[j];
         }
     }
 #if SC_WITH_LEVER
@@ -276,8 +273,53 @@ void sc_model_acc_sample(sc_model_acc_t *a, const sc_real_t C[9],
         }
     }
 #endif
+    if (first) {
+        a->T1 += dt_s;
+    }
     a->T += dt_s;
     a->n++;
+}
+
+/* S1, S2 (the halves' sums) -> total and first moment int t X dt, with X
+ * linear over the interval: exact for that, within (1/4N^2) of the
+ * moment's slope part for N samples, and at 10 deg/s the curvature of C'
+ * over one 0.1 s interval is 1.5e-4 of it. */
+static void halves_to_moment(sc_real_t *S1, sc_real_t *S2, int len, sc_real_t w1,
+                             sc_real_t w2)
+{
+    int k;
+    for (k = 0; k < len; k++) {
+        const sc_real_t a = S1[k], b = S2[k];
+        S1[k] = a + b;
+        S2[k] = w1 * a + w2 * b;
+    }
+}
+
+sc_status_t sc_model_acc_finish(sc_model_acc_t *a)
+{
+    sc_real_t w1, w2;
+    const sc_real_t T = a->T, T1 = a->T1, T2 = a->T - a->T1;
+    if (a->finished || a->n <= 0 || !(T > SC_R(0.0))) {
+        return SC_E_STATE;
+    }
+    if (T1 > SC_R(1e-3) * T && T2 > SC_R(1e-3) * T) {
+        /* X = p + q t fitted to S1 = int_0^T1 X, S2 = int_T1^T X, then
+         * int t X = p T^2/2 + q T^3/3 = w1 S1 + w2 S2 (halves of T/2:
+         * T/6 and 5T/6) */
+        const sc_real_t D = SC_R(0.5) * T1 * T2 * T;
+        w1 = ((SC_R(0.25) * (T * T - T1 * T1) - T2 * T * ONE_THIRD) * T * T) / D;
+        w2 = ((T1 * T * ONE_THIRD - SC_R(0.25) * T1 * T1) * T * T) / D;
+    } else {
+        w1 = SC_R(0.5) * T; /* one half empty: X taken as constant */
+        w2 = w1;
+    }
+    halves_to_moment(a->G0, a->G0t, 9, w1, w2);
+    halves_to_moment(a->G1, a->G1t, 27, w1, w2);
+#if SC_WITH_GSENS
+    halves_to_moment(a->A1, a->A1t, 27, w1, w2);
+#endif
+    a->finished = 1;
+    return SC_OK;
 }
 
 /* col[r] = sum_l S[3*(3l+j)+r] M[l][i] : the column of a (l, j) sum
@@ -336,12 +378,12 @@ sc_status_t sc_model_build(const sc_model_acc_t *a, const sc_comp_t *c,
     if (a == NULL || c == NULL || t == NULL || env == NULL || dv_ref == NULL || o == NULL) {
         return SC_E_ARG;
     }
-    if (a->n <= 0 || !(a->T > SC_R(0.0))) {
+    if (a->n <= 0 || !(a->T > SC_R(0.0)) || !a->finished) {
         return SC_E_STATE;
     }
     T = a->T;
     g_mg_per_rad = env->gravity / mg;
-    memset(o, 0, sizeof *o);
+    (void)memset(o, 0, sizeof *o);
 
     {
         sc_real_t S[9]; /* [u^ x] */
@@ -458,8 +500,8 @@ sc_status_t sc_model_build(const sc_model_acc_t *a, const sc_comp_t *c,
         o->z[1] = f[1] / mg;
         o->z[2] = (fn - env->gravity) / mg;
         for (i = 0; i < NS; i++) {
-            int acc = (i >= SC_X_ACC_BIAS && i < SC_X_GYRO_BIAS)
-                      || (i >= SC_X_ACC_BIAS_TC && i < SC_X_GYRO_BIAS_TC);
+            bool acc = (i >= SC_X_ACC_BIAS && i < SC_X_GYRO_BIAS)
+                       || (i >= SC_X_ACC_BIAS_TC && i < SC_X_GYRO_BIAS_TC);
 #if SC_WITH_LEVER
             acc = acc || (i >= SC_X_LEVER && i < SC_X_LEVER + 3);
 #endif

@@ -4,6 +4,7 @@
  */
 #include <string.h>
 #include "sc_params.h"
+#include "sc_attr.h"
 
 /* SI value of one internal unit */
 #define MRAD SC_R(1e-3)
@@ -14,7 +15,8 @@
 #define MM SC_R(1e-3)
 
 #define ROW3(grp, s, e, f, n, m) \
-    {grp ".x", s, e, f, {n, m}}, {grp ".y", s, e, f, {n, m}}, {grp ".z", s, e, f, {n, m}}
+    {grp ".x", (s), (e), (f), {(n), (m)}}, {grp ".y", (s), (e), (f), {(n), (m)}}, \
+    {grp ".z", (s), (e), (f), {(n), (m)}}
 
 /* Attitude sigmas are placeholders: alignment sets the real ones. */
 static const sc_state_info_t k_states[SC_N_STATES] = {
@@ -63,7 +65,7 @@ static const sc_state_info_t k_states[SC_N_STATES] = {
 #endif
 };
 
-const sc_state_info_t *sc_state_info(int i)
+SC_COLD const sc_state_info_t *sc_state_info(int i)
 {
     if (i < 0 || i >= SC_N_STATES) {
         return NULL;
@@ -71,7 +73,7 @@ const sc_state_info_t *sc_state_info(int i)
     return &k_states[i];
 }
 
-int sc_state_index(const char *name)
+SC_COLD int sc_state_index(const char *name)
 {
     int i;
     if (name == NULL) {
@@ -85,7 +87,7 @@ int sc_state_index(const char *name)
     return -1;
 }
 
-sc_status_t sc_grade_noise(sc_grade_t grade, sc_grade_noise_t *out)
+SC_COLD sc_status_t sc_grade_noise(sc_grade_t grade, sc_grade_noise_t *out)
 {
     /* deg/sqrt(h) -> rad/sqrt(s): pi/180/60; ug/sqrt(Hz) -> (m/s^2)/sqrt(Hz) */
     const sc_real_t degrth = SC_R(2.908882086657216e-4);

@@ -8,6 +8,7 @@
 #include "sc_store.h"
 #include "sc_crc.h"
 #include "sc_math.h"
+#include "sc_attr.h"
 
 #define HDR SC_STORE_HEADER_BYTES
 
@@ -17,7 +18,7 @@
 
 /* ------------------------------------------------------------ byte order */
 
-static void put_u32(uint8_t *p, uint32_t v)
+SC_COLD static void put_u32(uint8_t *p, uint32_t v)
 {
     p[0] = (uint8_t)v;
     p[1] = (uint8_t)(v >> 8);
@@ -25,7 +26,7 @@ static void put_u32(uint8_t *p, uint32_t v)
     p[3] = (uint8_t)(v >> 24);
 }
 
-static uint32_t get_u32(const uint8_t *p)
+SC_COLD static uint32_t get_u32(const uint8_t *p)
 {
     return (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16)
            | ((uint32_t)p[3] << 24);
@@ -38,23 +39,23 @@ typedef union {
     uint64_t align; /* the prog callback gets an 8-byte aligned buffer */
 } chunk_t;
 
-static uint32_t round_up(uint32_t x, uint32_t p)
+SC_COLD static uint32_t round_up(uint32_t x, uint32_t p)
 {
     return (x + p - 1u) & ~(p - 1u);
 }
 
 /* offset of the header: the commit word has a program unit of its own */
-static uint32_t hdr_off(const sc_store_cfg_t *cfg)
+SC_COLD static uint32_t hdr_off(const sc_store_cfg_t *cfg)
 {
     return round_up(4u, cfg->prog_size);
 }
 
-static uint32_t data_off(const sc_store_cfg_t *cfg)
+SC_COLD static uint32_t data_off(const sc_store_cfg_t *cfg)
 {
     return round_up(hdr_off(cfg) + HDR, cfg->prog_size);
 }
 
-static int cfg_ok(const sc_store_cfg_t *cfg)
+SC_COLD static int cfg_ok(const sc_store_cfg_t *cfg)
 {
     uint32_t p, lo, hi;
     if (cfg == NULL || cfg->read == NULL || cfg->prog == NULL) {
@@ -78,12 +79,12 @@ static int cfg_ok(const sc_store_cfg_t *cfg)
     return 1;
 }
 
-uint32_t sc_store_payload_offset(const sc_store_cfg_t *cfg)
+SC_COLD uint32_t sc_store_payload_offset(const sc_store_cfg_t *cfg)
 {
     return cfg_ok(cfg) ? data_off(cfg) : 0u;
 }
 
-uint32_t sc_store_capacity(const sc_store_cfg_t *cfg)
+SC_COLD uint32_t sc_store_capacity(const sc_store_cfg_t *cfg)
 {
     return cfg_ok(cfg) ? cfg->slot_size - data_off(cfg) : 0u;
 }
@@ -102,13 +103,13 @@ typedef struct {
     uint32_t seq, len, crc;
 } slot_t;
 
-static int newer(uint32_t a, uint32_t b)
+SC_COLD static int newer(uint32_t a, uint32_t b)
 {
     return (int32_t)(a - b) > 0;
 }
 
 /* CRC-32 of n bytes of storage at addr. */
-static sc_status_t crc_storage(const sc_store_cfg_t *cfg, uint32_t addr, uint32_t n,
+SC_COLD static sc_status_t crc_storage(const sc_store_cfg_t *cfg, uint32_t addr, uint32_t n,
                                uint32_t *crc)
 {
     chunk_t buf;
@@ -126,14 +127,14 @@ static sc_status_t crc_storage(const sc_store_cfg_t *cfg, uint32_t addr, uint32_
     return SC_OK;
 }
 
-static sc_status_t scan_slot(const sc_store_cfg_t *cfg, int s, uint32_t type, slot_t *out)
+SC_COLD static sc_status_t scan_slot(const sc_store_cfg_t *cfg, int s, uint32_t type, slot_t *out)
 {
     const uint32_t base = cfg->slot_addr[s];
     uint8_t h[HDR];
     uint8_t commit[4];
     uint32_t crc;
     sc_status_t st;
-    memset(out, 0, sizeof *out);
+    (void)memset(out, 0, sizeof *out);
     out->state = SLOT_EMPTY;
     if (cfg->read(cfg->context, base, commit, 4u) != 0) {
         return SC_E_IO;
@@ -152,7 +153,7 @@ static sc_status_t scan_slot(const sc_store_cfg_t *cfg, int s, uint32_t type, sl
     out->len = get_u32(h + 12);
     out->crc = get_u32(h + 20);
     if (get_u32(h) != SC_STORE_MAGIC
-        || get_u32(h + 4) != (SC_STORE_VERSION | (HDR << 16))) {
+        || get_u32(h + 4) != (SC_STORE_VERSION | ((uint32_t)HDR << 16))) {
         out->state = SLOT_FOREIGN;
         return SC_OK;
     }
@@ -173,7 +174,7 @@ static sc_status_t scan_slot(const sc_store_cfg_t *cfg, int s, uint32_t type, sl
 }
 
 /* Scans both slots; *best = newest valid slot or -1. */
-static sc_status_t scan(const sc_store_cfg_t *cfg, uint32_t type, slot_t sl[2], int *best)
+SC_COLD static sc_status_t scan(const sc_store_cfg_t *cfg, uint32_t type, slot_t sl[2], int *best)
 {
     sc_status_t st;
     int s;
@@ -190,7 +191,7 @@ static sc_status_t scan(const sc_store_cfg_t *cfg, uint32_t type, slot_t sl[2], 
     return SC_OK;
 }
 
-sc_status_t sc_store_find(const sc_store_cfg_t *cfg, uint32_t type, sc_store_info_t *info)
+SC_COLD sc_status_t sc_store_find(const sc_store_cfg_t *cfg, uint32_t type, sc_store_info_t *info)
 {
     slot_t sl[2];
     sc_status_t st;
@@ -220,7 +221,7 @@ sc_status_t sc_store_find(const sc_store_cfg_t *cfg, uint32_t type, sc_store_inf
     return SC_OK;
 }
 
-sc_status_t sc_store_load(const sc_store_cfg_t *cfg, uint32_t type, void *buf, uint32_t cap,
+SC_COLD sc_status_t sc_store_load(const sc_store_cfg_t *cfg, uint32_t type, void *buf, uint32_t cap,
                           uint32_t *len, sc_store_info_t *info)
 {
     sc_store_info_t in;
@@ -260,40 +261,40 @@ sc_status_t sc_store_load(const sc_store_cfg_t *cfg, uint32_t type, void *buf, u
 /* ------------------------------------------------------------------ save */
 
 /* Programs n bytes from src at addr, padding the last unit with 0xFF. */
-static sc_status_t prog_bytes(const sc_store_cfg_t *cfg, uint32_t addr, const uint8_t *src,
+SC_COLD static sc_status_t prog_bytes(const sc_store_cfg_t *cfg, uint32_t addr, const uint8_t *src,
                               uint32_t n)
 {
     chunk_t buf;
     while (n > 0u) {
         const uint32_t k = n < SC_STORE_CHUNK ? n : SC_STORE_CHUNK;
         const uint32_t kp = round_up(k, cfg->prog_size);
-        memcpy(buf.b, src, k);
-        memset(buf.b + k, 0xFF, kp - k);
+        (void)memcpy(buf.b, src, k);
+        (void)memset(buf.b + k, 0xFF, kp - k);
         if (cfg->prog(cfg->context, addr, buf.b, kp) != 0) {
             return SC_E_IO;
         }
         addr += kp;
-        src += k;
+        src = &src[k];
         n -= k;
     }
     return SC_OK;
 }
 
 /* The commit unit: the commit word (or zeros, to invalidate) and 0xFF. */
-static sc_status_t prog_commit(const sc_store_cfg_t *cfg, uint32_t base, int valid)
+SC_COLD static sc_status_t prog_commit(const sc_store_cfg_t *cfg, uint32_t base, int valid)
 {
     chunk_t buf;
     const uint32_t n = hdr_off(cfg);
-    memset(buf.b, 0xFF, n);
-    if (valid) {
+    (void)memset(buf.b, 0xFF, n);
+    if (valid != 0) {
         put_u32(buf.b, SC_STORE_COMMIT);
     } else {
-        memset(buf.b, 0x00, n);
+        (void)memset(buf.b, 0x00, n);
     }
     return cfg->prog(cfg->context, base, buf.b, n) != 0 ? SC_E_IO : SC_OK;
 }
 
-sc_status_t sc_store_save(const sc_store_cfg_t *cfg, uint32_t type, const void *data,
+SC_COLD sc_status_t sc_store_save(const sc_store_cfg_t *cfg, uint32_t type, const void *data,
                           uint32_t len)
 {
     slot_t sl[2], chk;
@@ -328,7 +329,7 @@ sc_status_t sc_store_save(const sc_store_cfg_t *cfg, uint32_t type, const void *
         return st;
     }
     put_u32(h + 0, SC_STORE_MAGIC);
-    put_u32(h + 4, SC_STORE_VERSION | (HDR << 16));
+    put_u32(h + 4, SC_STORE_VERSION | ((uint32_t)HDR << 16));
     put_u32(h + 8, type);
     put_u32(h + 12, len);
     put_u32(h + 16, seq);
@@ -353,7 +354,7 @@ sc_status_t sc_store_save(const sc_store_cfg_t *cfg, uint32_t type, const void *
     return SC_OK;
 }
 
-sc_status_t sc_store_clear(const sc_store_cfg_t *cfg)
+SC_COLD sc_status_t sc_store_clear(const sc_store_cfg_t *cfg)
 {
     sc_status_t st;
     int s;
@@ -377,7 +378,7 @@ sc_status_t sc_store_clear(const sc_store_cfg_t *cfg)
 
 /* ---------------------------------------------------------------- result */
 
-sc_status_t sc_store_result_from_calib(const sc_calib_t *c, sc_store_result_t *r)
+SC_COLD sc_status_t sc_store_result_from_calib(const sc_calib_t *c, sc_store_result_t *r)
 {
     sc_real_t var[SC_N_STATES];
     sc_status_t st;
@@ -389,7 +390,7 @@ sc_status_t sc_store_result_from_calib(const sc_calib_t *c, sc_store_result_t *r
     if (st != SC_OK) {
         return st;
     }
-    memset(r, 0, sizeof *r);
+    (void)memset(r, 0, sizeof *r);
     r->layout = SC_STORE_RESULT_LAYOUT;
     r->cycles = c->cnt.cycles;
     r->duration_s = c->duration_s;
@@ -403,7 +404,7 @@ sc_status_t sc_store_result_from_calib(const sc_calib_t *c, sc_store_result_t *r
     return SC_OK;
 }
 
-sc_status_t sc_store_save_result(const sc_store_cfg_t *cfg, const sc_store_result_t *r)
+SC_COLD sc_status_t sc_store_save_result(const sc_store_cfg_t *cfg, const sc_store_result_t *r)
 {
     if (r == NULL || r->layout != SC_STORE_RESULT_LAYOUT) {
         return SC_E_ARG;
@@ -411,7 +412,7 @@ sc_status_t sc_store_save_result(const sc_store_cfg_t *cfg, const sc_store_resul
     return sc_store_save(cfg, SC_STORE_TYPE_RESULT, r, (uint32_t)sizeof *r);
 }
 
-sc_status_t sc_store_load_result(const sc_store_cfg_t *cfg, sc_store_result_t *r)
+SC_COLD sc_status_t sc_store_load_result(const sc_store_cfg_t *cfg, sc_store_result_t *r)
 {
     sc_store_result_t tmp;
     uint32_t len = 0;
@@ -435,7 +436,7 @@ sc_status_t sc_store_load_result(const sc_store_cfg_t *cfg, sc_store_result_t *r
 
 /* ------------------------------------------------------------ checkpoint */
 
-sc_status_t sc_store_save_checkpoint(const sc_store_cfg_t *cfg, const sc_calib_t *c,
+SC_COLD sc_status_t sc_store_save_checkpoint(const sc_store_cfg_t *cfg, const sc_calib_t *c,
                                      uint8_t *scratch, size_t cap)
 {
     size_t len = 0;
@@ -450,7 +451,7 @@ sc_status_t sc_store_save_checkpoint(const sc_store_cfg_t *cfg, const sc_calib_t
     return sc_store_save(cfg, SC_STORE_TYPE_CHECKPOINT, scratch, (uint32_t)len);
 }
 
-sc_status_t sc_store_load_checkpoint(const sc_store_cfg_t *cfg, sc_calib_t *c,
+SC_COLD sc_status_t sc_store_load_checkpoint(const sc_store_cfg_t *cfg, sc_calib_t *c,
                                      uint8_t *scratch, size_t cap)
 {
     uint32_t len = 0;

@@ -16,6 +16,7 @@
 #include <string.h>
 #include "sc_strapdown.h"
 #include "sc_math.h"
+#include "sc_attr.h"
 
 /*
  * Float-float constants. In the float build the low parts are rounded from
@@ -129,21 +130,28 @@ static inline void quat_renorm1(sc_real_t q[4])
 /* ------------------------------------------------------------------ */
 /* float-float helpers                                                 */
 
+/* Hamilton product in float-float: out[i] = sum_k +-p[k] q[i ^ k], the
+ * signs as bits of NEG (bit 4 i + k set: minus). A loop rather than the 16
+ * products written out: the same arithmetic in a quarter of the code
+ * (it runs once per fold). */
 static void ff_quat_mul(const sc_ff_t p[4], const sc_ff_t q[4], sc_ff_t out[4])
 {
-    out[0] = sc_ff_sub(sc_ff_sub(sc_ff_mul(p[0], q[0]), sc_ff_mul(p[1], q[1])),
-                       sc_ff_add(sc_ff_mul(p[2], q[2]), sc_ff_mul(p[3], q[3])));
-    out[1] = sc_ff_add(sc_ff_add(sc_ff_mul(p[0], q[1]), sc_ff_mul(p[1], q[0])),
-                       sc_ff_sub(sc_ff_mul(p[2], q[3]), sc_ff_mul(p[3], q[2])));
-    out[2] = sc_ff_add(sc_ff_sub(sc_ff_mul(p[0], q[2]), sc_ff_mul(p[1], q[3])),
-                       sc_ff_add(sc_ff_mul(p[2], q[0]), sc_ff_mul(p[3], q[1])));
-    out[3] = sc_ff_add(sc_ff_add(sc_ff_mul(p[0], q[3]), sc_ff_mul(p[1], q[2])),
-                       sc_ff_sub(sc_ff_mul(p[3], q[0]), sc_ff_mul(p[2], q[1])));
+    /* minus: i = 0: k = 1, 2, 3; i = 1: k = 3; i = 2: k = 1; i = 3: k = 2 */
+    static const unsigned NEG = 0x428Eu;
+    unsigned i, k;
+    for (i = 0; i < 4u; i++) {
+        sc_ff_t acc = sc_ff_mul(p[0], q[i]);
+        for (k = 1; k < 4u; k++) {
+            const sc_ff_t t = sc_ff_mul(p[k], q[i ^ k]);
+            acc = ((NEG >> (4u * i + k)) & 1u) != 0u ? sc_ff_sub(acc, t) : sc_ff_add(acc, t);
+        }
+        out[i] = acc;
+    }
 }
 
 /* Normalises q: one float-float Newton step for 1/sqrt(|q|^2) from the
  * float estimate (quadratic convergence: u -> u^2). */
-static sc_status_t ff_quat_normalize(sc_ff_t q[4])
+SC_COLD static sc_status_t ff_quat_normalize(sc_ff_t q[4])
 {
     sc_ff_t n2 = sc_ff_add(sc_ff_add(sc_ff_sqr(q[0]), sc_ff_sqr(q[1])),
                            sc_ff_add(sc_ff_sqr(q[2]), sc_ff_sqr(q[3])));
@@ -163,6 +171,12 @@ static sc_status_t ff_quat_normalize(sc_ff_t q[4])
     return SC_OK;
 }
 
+/* 1 - x v / d: one Horner step of the series below (one copy for both) */
+static SC_NOINLINE sc_ff_t ff_one_minus_ratio(sc_ff_t x, sc_ff_t v, sc_real_t d)
+{
+    return sc_ff_sub(sc_ff_make(SC_R(1.0), SC_R(0.0)), sc_ff_div_r(sc_ff_mul(x, v), d));
+}
+
 /*
  * Quaternion of the rotation vector phi in float-float:
  * q = (cos(a/2), sin(a/2)/a phi), a = |phi|, by Horner in x = a^2/4:
@@ -171,7 +185,7 @@ static sc_status_t ff_quat_normalize(sc_ff_t q[4])
  * result squared back; typical interval angles (a < 0.063, x < 1e-3) need
  * only 3 terms (last omitted term < 3e-17).
  */
-static void ff_quat_of_rotvec(const sc_ff_t phi_in[3], sc_ff_t q[4])
+SC_COLD static void ff_quat_of_rotvec(const sc_ff_t phi_in[3], sc_ff_t q[4])
 {
     const sc_ff_t one = sc_ff_make(SC_R(1.0), SC_R(0.0));
     sc_ff_t phi[3], a2, x, c, s;
@@ -193,8 +207,8 @@ static void ff_quat_of_rotvec(const sc_ff_t phi_in[3], sc_ff_t q[4])
     s = one;
     for (n = nterms; n >= 1; n--) {
         sc_real_t k2 = (sc_real_t)(2 * n);
-        c = sc_ff_sub(one, sc_ff_div_r(sc_ff_mul(x, c), (k2 - SC_R(1.0)) * k2));
-        s = sc_ff_sub(one, sc_ff_div_r(sc_ff_mul(x, s), k2 * (k2 + SC_R(1.0))));
+        c = ff_one_minus_ratio(x, c, (k2 - SC_R(1.0)) * k2);
+        s = ff_one_minus_ratio(x, s, k2 * (k2 + SC_R(1.0)));
     }
     s = sc_ff_scale(s, SC_R(0.5));
     q[0] = c;
@@ -217,7 +231,7 @@ static void ff_quat_of_rotvec(const sc_ff_t phi_in[3], sc_ff_t q[4])
 
 /* E = R(-u dt) for dt_us microseconds: the angle Omega dt in float-float,
  * reduced modulo 2 pi, then float sin/cos (error ~1e-7 rad, any dt). */
-static void earth_quat(const sc_strapdown_t *sd, int64_t dt_us, sc_real_t E[4])
+SC_COLD static void earth_quat(const sc_strapdown_t *sd, int64_t dt_us, sc_real_t E[4])
 {
     const sc_ff_t omega = sc_ff_make(omega_us_hi, omega_us_lo);
     const sc_ff_t two_pi = sc_ff_make(two_pi_hi, two_pi_lo);
@@ -234,7 +248,7 @@ static void earth_quat(const sc_strapdown_t *sd, int64_t dt_us, sc_real_t E[4])
     E[1] = SC_R(0.0);
     E[2] = -sh * (sd->earth_rate_n * inv_omega);
     E[3] = -sh * (sd->earth_rate_u * inv_omega);
-    (void)sc_quat_normalize(E);
+    (void)sc_quat_normalize(E); /* unit by construction; fails only if not finite */
 }
 
 /* q_start = E(t_fold) * q_in (float), the reference attitude at the
@@ -248,7 +262,7 @@ static void refresh_start(sc_strapdown_t *sd)
         qi[i] = sd->q_in[i].hi;
     }
     sc_quat_mul(E, qi, sd->q_start);
-    (void)sc_quat_normalize(sd->q_start);
+    (void)sc_quat_normalize(sd->q_start); /* product of unit quaternions: cannot fail */
 }
 
 static void reset_fold(sc_strapdown_t *sd)
@@ -309,7 +323,7 @@ static sc_status_t fold(sc_strapdown_t *sd)
     return SC_OK;
 }
 
-static int lsb_ok(sc_real_t hi, sc_real_t lo)
+SC_COLD static int lsb_ok(sc_real_t hi, sc_real_t lo)
 {
     return sc_isfinite(hi) && sc_isfinite(lo) && hi > SC_R(0.0) && sc_fabs(lo) < hi;
 }
@@ -317,7 +331,7 @@ static int lsb_ok(sc_real_t hi, sc_real_t lo)
 /* ------------------------------------------------------------------ */
 /* API                                                                 */
 
-sc_status_t sc_strapdown_init(sc_strapdown_t *sd, const sc_strapdown_config_t *cfg,
+SC_COLD sc_status_t sc_strapdown_init(sc_strapdown_t *sd, const sc_strapdown_config_t *cfg,
                               const sc_real_t q0[4], int64_t t0_us)
 {
     sc_strapdown_t s;
@@ -332,7 +346,7 @@ sc_status_t sc_strapdown_init(sc_strapdown_t *sd, const sc_strapdown_config_t *c
         sc_fabs(cfg->latitude_rad) > SC_R(1.5707963267948966)) {
         return SC_E_ARG;
     }
-    memset(&s, 0, sizeof s); /* padding too: the state is copied and checkpointed whole */
+    (void)memset(&s, 0, sizeof s); /* padding too: the state is copied and checkpointed whole */
     for (i = 0; i < 4; i++) {
         q[i] = q0[i];
     }
@@ -370,10 +384,10 @@ sc_status_t sc_strapdown_step(sc_strapdown_t *sd,
                               const int32_t dv_counts[3], const sc_real_t dv_corr[3],
                               int32_t dt_us, sc_real_t C_mid[9])
 {
-    sc_real_t th[3], dv[3], a[3], b[3], c[3], r[3], qr[4], qm[4], C[9];
+    sc_real_t th[3], dv[3], a[3], b[3], c[3], r[3], qr[4], qm[4], C_local[9];
+    sc_real_t *const C = C_mid != NULL ? C_mid : C_local;
     const sc_real_t *thp, *dvp;
     sc_real_t tau, ea, eb;
-    int i;
 
     if (sd == NULL || dtheta_counts == NULL || dtheta_corr == NULL ||
         dv_counts == NULL || dv_corr == NULL) {
@@ -385,10 +399,11 @@ sc_status_t sc_strapdown_step(sc_strapdown_t *sd,
     if (dt_us <= 0 || dt_us > SC_STRAPDOWN_MAX_DT_US) {
         return SC_E_ARG;
     }
-    for (i = 0; i < 3; i++) {
-        if (!sc_isfinite(dtheta_corr[i]) || !sc_isfinite(dv_corr[i])) {
-            return SC_E_NAN;
-        }
+    /* one test for the six: a NaN or infinity in any of them makes the sum
+     * non-finite (so would a sum beyond FLT_MAX: rejected as well) */
+    if (!sc_isfinite(((dtheta_corr[0] + dtheta_corr[1]) + (dtheta_corr[2] + dv_corr[0]))
+                     + (dv_corr[1] + dv_corr[2]))) {
+        return SC_E_NAN;
     }
     if (sd->n_samples >= SC_STRAPDOWN_MAX_SAMPLES) {
         return SC_E_STATE;
@@ -492,12 +507,6 @@ sc_status_t sc_strapdown_step(sc_strapdown_t *sd,
     sd->n_fold++;
     sd->interval_us += dt_us;
     sd->t_us += dt_us;
-
-    if (C_mid != NULL) {
-        for (i = 0; i < 9; i++) {
-            C_mid[i] = C[i];
-        }
-    }
     return SC_OK;
 }
 
@@ -564,7 +573,7 @@ sc_status_t sc_strapdown_correct_attitude(sc_strapdown_t *sd, const sc_real_t x_
     return SC_OK;
 }
 
-sc_status_t sc_strapdown_attitude(const sc_strapdown_t *sd, sc_real_t q_ref[4])
+SC_COLD sc_status_t sc_strapdown_attitude(const sc_strapdown_t *sd, sc_real_t q_ref[4])
 {
     sc_real_t E[4], qi[4], qr[4], t[4], r[3];
     int i;
@@ -587,7 +596,7 @@ sc_status_t sc_strapdown_attitude(const sc_strapdown_t *sd, sc_real_t q_ref[4])
     return sc_quat_normalize(q_ref);
 }
 
-sc_status_t sc_strapdown_earth_rotation(const sc_strapdown_t *sd, int64_t t_us, sc_real_t E[4])
+SC_COLD sc_status_t sc_strapdown_earth_rotation(const sc_strapdown_t *sd, int64_t t_us, sc_real_t E[4])
 {
     if (sd == NULL || E == NULL) {
         return SC_E_ARG;

@@ -6,6 +6,7 @@
 #include <string.h>
 #include "sc_math.h"
 #include "sc_thermal.h"
+#include "sc_attr.h"
 
 /* channel flags */
 #define F_LIVE 0x01u        /* has an estimate */
@@ -47,7 +48,7 @@ static int time_diff(int64_t a, int64_t b, int64_t *d)
     return 1;
 }
 
-static int noise_ok(sc_real_t lsb_c, sc_real_t noise_c)
+SC_COLD static int noise_ok(sc_real_t lsb_c, sc_real_t noise_c)
 {
     return sc_isfinite(lsb_c) && sc_isfinite(noise_c) && lsb_c > SC_R(0.0) &&
            lsb_c <= SC_R(1.0) && noise_c >= SC_R(0.0) && noise_c <= SC_R(10.0);
@@ -59,7 +60,7 @@ static sc_real_t meas_var(sc_real_t lsb_c, sc_real_t noise_c)
     return noise_c * noise_c + lsb_c * lsb_c / SC_R(12.0);
 }
 
-sc_status_t sc_thermal_config_default(sc_thermal_config_t *cfg)
+SC_COLD sc_status_t sc_thermal_config_default(sc_thermal_config_t *cfg)
 {
     if (cfg == NULL) {
         return SC_E_ARG;
@@ -75,7 +76,7 @@ sc_status_t sc_thermal_config_default(sc_thermal_config_t *cfg)
     return sc_thermal_tune_for_lag(cfg, SC_R(4.0), 100000);
 }
 
-sc_status_t sc_thermal_tune_for_lag(sc_thermal_config_t *cfg, sc_real_t lag_s,
+SC_COLD sc_status_t sc_thermal_tune_for_lag(sc_thermal_config_t *cfg, sc_real_t lag_s,
                                     int32_t period_us)
 {
     sc_real_t w0, w2, dt;
@@ -91,7 +92,7 @@ sc_status_t sc_thermal_tune_for_lag(sc_thermal_config_t *cfg, sc_real_t lag_s,
     return SC_OK;
 }
 
-sc_status_t sc_thermal_expected(const sc_thermal_config_t *cfg, int32_t period_us,
+SC_COLD sc_status_t sc_thermal_expected(const sc_thermal_config_t *cfg, int32_t period_us,
                                 sc_thermal_expect_t *out)
 {
     sc_real_t r, w0;
@@ -109,7 +110,7 @@ sc_status_t sc_thermal_expected(const sc_thermal_config_t *cfg, int32_t period_u
     return SC_OK;
 }
 
-sc_status_t sc_thermal_init(sc_thermal_t *th, const sc_thermal_config_t *cfg)
+SC_COLD sc_status_t sc_thermal_init(sc_thermal_t *th, const sc_thermal_config_t *cfg)
 {
     sc_thermal_config_t def;
     sc_real_t vmin, vmax;
@@ -143,7 +144,7 @@ sc_status_t sc_thermal_init(sc_thermal_t *th, const sc_thermal_config_t *cfg)
     if (vmin > vmax) {
         return SC_E_ARG;
     }
-    memset(th, 0, sizeof *th);
+    (void)memset(th, 0, sizeof *th);
     th->lsb_c = cfg->lsb_c;
     th->r_c2 = meas_var(cfg->lsb_c, cfg->noise_c);
     th->q = cfg->rate_psd;
@@ -189,7 +190,7 @@ static void measure(sc_thermal_channel_t *c, sc_real_t r)
 
 static void start(sc_thermal_t *th, sc_thermal_channel_t *c)
 {
-    if (c->flags & F_EVER) {
+    if ((c->flags & F_EVER) != 0u) {
         th->stats.reinits++;
     }
     c->t_rel_c = SC_R(0.0);
@@ -204,14 +205,14 @@ static void start(sc_thermal_t *th, sc_thermal_channel_t *c)
 static int must_move(const sc_thermal_t *th, const sc_thermal_channel_t *c)
 {
     sc_real_t moved;
-    if (th->flags & G_DITHER) {
+    if ((th->flags & G_DITHER) != 0u) {
         return 1;
     }
     moved = sc_fabs(c->run_rate_c_s) * (sc_real_t)c->run_us * US_TO_S;
     return moved >= SC_R(2.0) * th->lsb_c;
 }
 
-sc_status_t sc_thermal_update(sc_thermal_t *th, int64_t utime_us,
+SC_COLD sc_status_t sc_thermal_update(sc_thermal_t *th, int64_t utime_us,
                               const int16_t counts[SC_THERMAL_NCH],
                               uint32_t invalid_mask)
 {
@@ -221,9 +222,9 @@ sc_status_t sc_thermal_update(sc_thermal_t *th, int64_t utime_us,
     if (th == NULL || counts == NULL) {
         return SC_E_ARG;
     }
-    if (th->flags & G_STARTED) {
+    if ((th->flags & G_STARTED) != 0u) {
         int64_t d;
-        (void)time_diff(utime_us, th->t_us, &d);
+        (void)time_diff(utime_us, th->t_us, &d); /* saturated if it overflows: still > gap */
         if (utime_us <= th->t_us) {
             th->stats.rej_time++;
             return SC_E_REJECTED;
@@ -252,7 +253,7 @@ sc_status_t sc_thermal_update(sc_thermal_t *th, int64_t utime_us,
                 c->flags = u8(c->flags & ~F_LIVE); /* outage: restart later */
             }
         }
-        if (invalid_mask & (1u << i)) {
+        if ((invalid_mask & (1u << (unsigned)i)) != 0u) {
             th->stats.rej_flagged++;
             continue;
         }
@@ -263,7 +264,7 @@ sc_status_t sc_thermal_update(sc_thermal_t *th, int64_t utime_us,
         if ((c->flags & F_HAVE_COUNT) && n == c->last_counts) {
             c->run_us = sat_add(c->run_us, dt_us);
         } else {
-            if (c->flags & F_LIVE) {
+            if ((c->flags & F_LIVE) != 0u) {
                 /* move the origin of T to the new count (exact integer) */
                 c->t_rel_c -= (sc_real_t)((int32_t)n - (int32_t)c->last_counts) * th->lsb_c;
             }
@@ -276,11 +277,11 @@ sc_status_t sc_thermal_update(sc_thermal_t *th, int64_t utime_us,
             c->flags = u8((c->flags | F_STUCK) & ~F_LIVE);
             th->stats.stuck_events++;
         }
-        if (c->flags & F_STUCK) {
+        if ((c->flags & F_STUCK) != 0u) {
             th->stats.rej_stuck++;
             continue;
         }
-        if (c->flags & F_LIVE) {
+        if ((c->flags & F_LIVE) != 0u) {
             measure(c, th->r_c2);
             c->age_us = 0;
         } else {
@@ -292,7 +293,7 @@ sc_status_t sc_thermal_update(sc_thermal_t *th, int64_t utime_us,
     return used > 0 ? SC_OK : SC_E_REJECTED;
 }
 
-sc_status_t sc_thermal_query(const sc_thermal_t *th, int64_t t_us, sc_thermal_out_t *out)
+SC_COLD sc_status_t sc_thermal_query(const sc_thermal_t *th, int64_t t_us, sc_thermal_out_t *out)
 {
     sc_real_t sum_kind[2] = {SC_R(0.0), SC_R(0.0)};
     sc_real_t sum_rate_kind[2] = {SC_R(0.0), SC_R(0.0)};
@@ -303,16 +304,16 @@ sc_status_t sc_thermal_query(const sc_thermal_t *th, int64_t t_us, sc_thermal_ou
     if (th == NULL || out == NULL) {
         return SC_E_ARG;
     }
-    memset(out, 0, sizeof *out);
+    (void)memset(out, 0, sizeof *out);
     for (i = 0; i < SC_THERMAL_NCH; i++) {
-        if (th->ch[i].flags & F_STUCK) {
-            out->stuck = u8(out->stuck | (1u << i));
+        if ((th->ch[i].flags & F_STUCK) != 0u) {
+            out->stuck = u8(out->stuck | (1u << (unsigned)i));
         }
     }
     if (!(th->flags & G_STARTED)) {
         return SC_E_STATE;
     }
-    (void)time_diff(t_us, th->t_us, &d);
+    (void)time_diff(t_us, th->t_us, &d); /* saturated if it overflows: refused below */
     if (d > (int64_t)th->gap_us || d < -(int64_t)th->gap_us) {
         return SC_E_STATE;
     }
@@ -326,7 +327,7 @@ sc_status_t sc_thermal_query(const sc_thermal_t *th, int64_t t_us, sc_thermal_ou
         }
         out->temp_c[i] = (sc_real_t)c->last_counts * th->lsb_c + c->t_rel_c + c->rate_c_s * dtq;
         out->rate_c_s[i] = c->rate_c_s;
-        out->valid = u8(out->valid | (1u << i));
+        out->valid = u8(out->valid | (1u << (unsigned)i));
         sum_kind[kind] += out->temp_c[i];
         sum_rate_kind[kind] += out->rate_c_s[i];
         n_kind[kind]++;
@@ -338,7 +339,7 @@ sc_status_t sc_thermal_query(const sc_thermal_t *th, int64_t t_us, sc_thermal_ou
         const int kind = i < 3 ? 0 : 1;
         sc_real_t st, sr;
         int n;
-        if (out->valid & (1u << i)) {
+        if ((out->valid & (1u << (unsigned)i)) != 0u) {
             continue;
         }
         if (n_kind[kind] > 0) {
@@ -352,12 +353,12 @@ sc_status_t sc_thermal_query(const sc_thermal_t *th, int64_t t_us, sc_thermal_ou
         }
         out->temp_c[i] = st / (sc_real_t)n;
         out->rate_c_s[i] = sr / (sc_real_t)n;
-        out->substituted = u8(out->substituted | (1u << i));
+        out->substituted = u8(out->substituted | (1u << (unsigned)i));
     }
     return SC_OK;
 }
 
-sc_status_t sc_thermal_get_stats(const sc_thermal_t *th, sc_thermal_stats_t *out)
+SC_COLD sc_status_t sc_thermal_get_stats(const sc_thermal_t *th, sc_thermal_stats_t *out)
 {
     if (th == NULL || out == NULL) {
         return SC_E_ARG;

@@ -25,6 +25,7 @@
  */
 #include "sc_ud.h"
 #include "sc_math.h"
+#include "sc_attr.h"
 
 #define COL(u, j) ((u) + SC_UD_IDX(0, (j)))
 
@@ -93,7 +94,7 @@ static sc_real_t dot(const sc_real_t *a, const sc_real_t *b, int len)
 
 /* ---- initialisation, factorisation, reconstruction ---------------------- */
 
-sc_status_t sc_ud_init_diag(sc_ud_t *ud, int n, const sc_real_t *var)
+SC_COLD sc_status_t sc_ud_init_diag(sc_ud_t *ud, int n, const sc_real_t *var)
 {
     int j;
     if (ud == NULL || var == NULL) {
@@ -128,7 +129,7 @@ sc_status_t sc_ud_init_diag(sc_ud_t *ud, int n, const sc_real_t *var)
  * U D U^T equals P to about n eps |P| whatever the condition number, as long
  * as no pivot goes <= 0.
  */
-sc_status_t sc_ud_factor(sc_ud_t *ud, int n, const sc_real_t *P)
+SC_COLD sc_status_t sc_ud_factor(sc_ud_t *ud, int n, const sc_real_t *P)
 {
     int i, j, k;
     if (ud == NULL || P == NULL) {
@@ -184,7 +185,7 @@ sc_status_t sc_ud_factor(sc_ud_t *ud, int n, const sc_real_t *P)
     return SC_OK;
 }
 
-sc_status_t sc_ud_to_cov(const sc_ud_t *ud, sc_real_t *P)
+SC_COLD sc_status_t sc_ud_to_cov(const sc_ud_t *ud, sc_real_t *P)
 {
     sc_status_t st = check_factor(ud);
     int n, i, j, k;
@@ -321,7 +322,7 @@ sc_status_t sc_ud_bierman_update(sc_ud_t *ud, sc_real_t *x, const sc_real_t *h,
      * f is computed two columns at a time (one load of h_i serves both),
      * then the alpha recursion runs over the pair. */
     alpha = r;
-    for (j = 0, col = ud->u; j + 1 < n; col += 2 * j + 1, j += 2) {
+    for (j = 0, col = ud->u; j + 1 < n; col = &col[2 * j + 1], j += 2) {
         const sc_real_t *c1 = col + j; /* column j + 1 */
         const sc_real_t hj = h[j];
         sc_real_t s0 = hj, s1 = h[j + 1] + c1[j] * hj;
@@ -371,7 +372,7 @@ sc_status_t sc_ud_bierman_update(sc_ud_t *ud, sc_real_t *x, const sc_real_t *h,
 
     /* Pass 2: in place, columns (j, j+1) in one sweep so that c_i is loaded
      * and stored once per pair. c_0 = k_0 already. */
-    for (j = 1, col = ud->u; j + 1 < n; col += 2 * j + 1, j += 2) {
+    for (j = 1, col = ud->u; j + 1 < n; col = &col[2 * j + 1], j += 2) {
         sc_real_t *c1 = col + j; /* column j + 1 */
         const sc_real_t f0 = f[j], k0 = kc[j], f1 = f[j + 1], k1 = kc[j + 1];
         sc_real_t u1;
@@ -410,7 +411,7 @@ sc_status_t sc_ud_bierman_update(sc_ud_t *ud, sc_real_t *x, const sc_real_t *h,
     if (!sc_isfinite(check)) {
         bad = 1;
     }
-    if (bad) {
+    if (bad != 0) {
         ud->n = 0;
         return SC_E_NAN;
     }
@@ -428,7 +429,7 @@ sc_status_t sc_ud_bierman_update(sc_ud_t *ud, sc_real_t *x, const sc_real_t *h,
  * U_ij = <w_i, w_j>_dw / d_j, w_i -= U_ij w_j. u (packed) and d are outputs;
  * v is scratch of length cols. W is destroyed.
  */
-static sc_status_t mwgs(sc_real_t *w, int rows, int cols, const sc_real_t *dw,
+SC_COLD static sc_status_t mwgs(sc_real_t *w, int rows, int cols, const sc_real_t *dw,
                         sc_real_t *v, sc_real_t *u, sc_real_t *d)
 {
     int i, j, k;
@@ -467,7 +468,7 @@ static sc_status_t mwgs(sc_real_t *w, int rows, int cols, const sc_real_t *dw,
 
 /* ---- dense Thornton time update ----------------------------------------- */
 
-sc_status_t sc_ud_thornton(sc_ud_t *ud, const sc_real_t *phi, int r,
+SC_COLD sc_status_t sc_ud_thornton(sc_ud_t *ud, const sc_real_t *phi, int r,
                            const sc_real_t *G, const sc_real_t *q,
                            sc_ud_dense_ws_t *ws)
 {
@@ -566,7 +567,7 @@ static sc_real_t top_rows_of_phi_u(const sc_real_t *phi_top, int m, int n,
     int i = 0, J, k;
     for (; i + 3 <= m; i += 3) {
         const sc_real_t *a0 = phi_top + i * n, *a1 = a0 + n, *a2 = a1 + n;
-        for (J = 0, col = u; J < n; col += J, J++) {
+        for (J = 0, col = u; J < n; col = &col[J], J++) {
             sc_real_t s0 = a0[J], s1 = a1[J], s2 = a2[J];
             SC_UD_UNROLL2
             for (k = 0; k < J; k++) {
@@ -583,7 +584,7 @@ static sc_real_t top_rows_of_phi_u(const sc_real_t *phi_top, int m, int n,
     }
     for (; i < m; i++) {
         const sc_real_t *a0 = phi_top + i * n;
-        for (J = 0, col = u; J < n; col += J, J++) {
+        for (J = 0, col = u; J < n; col = &col[J], J++) {
             const sc_real_t s0 = a0[J] + dot(a0, col, J);
             top[J * m + i] = s0;
             check += s0 - s0;
@@ -649,7 +650,7 @@ sc_status_t sc_ud_time_update_structured(sc_ud_t *ud, int m, const sc_real_t *ph
             col[i] = ws->ua[SC_UD_IDX(i, j)];
         }
     }
-    for (j = m, col = COL(ud->u, m); j < n; col += j, j++) {
+    for (j = m, col = COL(ud->u, m); j < n; col = &col[j], j++) {
         const sc_real_t *t = ws->top + j * m;
         if (m == 3) { /* the attitude rows: the case this filter lives in */
             col[0] = t[0];
@@ -788,7 +789,7 @@ sc_status_t sc_ud_add_diag(sc_ud_t *ud, int k, sc_real_t q)
     return agee_turner(ud, beta * dk, w, k - 1);
 }
 
-sc_status_t sc_ud_reset_leading(sc_ud_t *ud, int k, const sc_real_t *var)
+SC_COLD sc_status_t sc_ud_reset_leading(sc_ud_t *ud, int k, const sc_real_t *var)
 {
     int i, j;
     if (ud == NULL || var == NULL) {
@@ -819,7 +820,7 @@ sc_status_t sc_ud_reset_leading(sc_ud_t *ud, int k, const sc_real_t *var)
 
 
 
-sc_status_t sc_ud_cov_leading(const sc_ud_t *ud, int k, sc_real_t *P)
+SC_COLD sc_status_t sc_ud_cov_leading(const sc_ud_t *ud, int k, sc_real_t *P)
 {
     int i, j, m;
     if (ud == NULL || P == NULL) {

@@ -30,8 +30,14 @@ int run_sim(const sc_sim_config_t *scfg, const sc_config_t *ccfg, run_sim_out_t 
     int i, rc = 0;
     sc_config_t cc = *ccfg;
     const long ck = out->checkpoint_at;
+    const double step_at = out->step_at_s;
+    const double step[3] = {out->gyro_step[0], out->gyro_step[1], out->gyro_step[2]};
+    double frac[3] = {0, 0, 0};
+    int64_t t_first = -1;
     memset(out, 0, sizeof *out);
     out->checkpoint_at = ck;
+    out->step_at_s = step_at;
+    memcpy(out->gyro_step, step, sizeof step);
     /* the stream's own description, as imu_config_t would carry it */
     cc.sample_rate_hz = (sc_real_t)scfg->sample_rate;
     cc.dtheta_lsb = (sc_real_t)scfg->dtheta_lsb;
@@ -52,6 +58,19 @@ int run_sim(const sc_sim_config_t *scfg, const sc_config_t *ccfg, run_sim_out_t 
             continue;
         }
         if (ev.type == SC_SIM_EV_IMU) {
+            if (t_first < 0) {
+                t_first = ev.imu.utime;
+            }
+            if (step_at > 0.0 && (double)(ev.imu.utime - t_first) * 1e-6 >= step_at) {
+                /* a bias jump: the increments gain step dt, in whole counts with
+                 * the remainder carried */
+                for (i = 0; i < 3; i++) {
+                    const double c = frac[i] + step[i] / scfg->sample_rate / scfg->dtheta_lsb;
+                    const double n = floor(c + 0.5);
+                    frac[i] = c - n;
+                    ev.imu.dtheta[i] += (int32_t)n;
+                }
+            }
             (void)sc_push_imu(cal, ev.imu.utime, ev.imu.seq, ev.imu.dtheta, ev.imu.dv,
                               (uint32_t)ev.imu.status);
             out->imu_events++;
@@ -82,6 +101,9 @@ int run_sim(const sc_sim_config_t *scfg, const sc_config_t *ccfg, run_sim_out_t 
     for (i = 0; i < SC_N_PARAMS; i++) {
         const int s = run_sim_index(SC_N_NAV + i);
         out->truth[i] = s >= 0 ? sim->unit[0].p[s] : 0.0;
+        if (step_at > 0.0 && SC_N_NAV + i >= SC_X_GYRO_BIAS && SC_N_NAV + i < SC_X_GYRO_BIAS + 3) {
+            out->truth[i] += step[SC_N_NAV + i - SC_X_GYRO_BIAS];
+        }
         out->err[i] = (double)out->res.value[i] - out->truth[i];
         out->sigma[i] = (double)out->res.sigma[i];
         out->sigma0[i] = (double)out->res.sigma0[i];
@@ -109,4 +131,8 @@ void run_sim_print(const run_sim_out_t *o)
            o->res.counters.cycles, o->res.counters.meas_used, o->res.counters.meas_rejected,
            o->res.counters.numeric_errors, o->res.counters.realignments,
            o->res.counters.late_cycles, o->res.counters.no_temperature);
+    printf("health %s, mean nu^2/s %.2f, reinflations %u\n",
+           o->res.health == SC_HEALTH_OK ? "ok"
+           : o->res.health == SC_HEALTH_RECOVERING ? "recovering" : "DIVERGED",
+           (double)o->res.nis, o->res.counters.reinflations);
 }

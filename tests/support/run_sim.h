@@ -12,6 +12,8 @@ typedef struct {
     sc_result_t res;
     long imu_events, temp_events;
     long checkpoint_at;          /* in: checkpoint and restore after this IMU sample (0: no) */
+    double step_at_s;            /* in: from this time after the first sample (0: never) ... */
+    double gyro_step[3];         /* ... the gyro biases jump by this much, rad/s (truth too) */
     sc_status_t checkpoint_status;
 } run_sim_out_t;
 
