@@ -21,11 +21,14 @@ LCMGEN_OBJ := $(patsubst $(LCMGEN_DIR)/%.c,$(HOST_B)/lcmgen/%.o,$(LCMGEN_C))
 # its headers are system headers (-isystem) so they do not warn in ours.
 HOST_CFLAGS := -std=c99 -D_POSIX_C_SOURCE=200809L -Wall -Wextra -Wpedantic -Wshadow \
                -Wno-unused-parameter -Werror -MMD -MP
-HOST_CPPFLAGS := $(CPPFLAGS_LIB) -Iport/host -Itools/sim -Itools/generator -Ihost_sim -isystem $(LCMGEN_DIR)
+HOST_CPPFLAGS := $(CPPFLAGS_LIB) -Iport -Iport/host -Itools/sim -Itools/generator -Ihost_sim -isystem $(LCMGEN_DIR)
 HOST_LIBS := -llcm -lm
 
-# only the LCM edge (sch_*); port/host also holds the POSIX port of the library
-PORT_HOST_OBJ := $(patsubst port/host/%.c,$(HOST_B)/port/%.o,$(wildcard port/host/sch_*.c))
+# the LCM edge (sch_*), and the POSIX port's file-backed storage for host_sim's
+# checkpoints (hs_checkpoint.c); everything that links HS_OBJ links these
+PORT_POSIX_OBJ := $(HOST_B)/port/port_posix.o
+PORT_HOST_OBJ := $(patsubst port/host/%.c,$(HOST_B)/port/%.o,$(wildcard port/host/sch_*.c)) \
+                 $(PORT_POSIX_OBJ)
 GEN_OBJ := $(patsubst tools/generator/%.c,$(HOST_B)/gen/%.o,$(wildcard tools/generator/*.c))
 HS_ALL_OBJ := $(patsubst host_sim/%.c,$(HOST_B)/hs/%.o,$(wildcard host_sim/*.c))
 HS_MAIN_OBJ := $(HOST_B)/hs/hs_main.o
@@ -78,9 +81,9 @@ demo: prereqs
 	@bash host_sim/demo.sh $(HOST_B) $(DEMO_OUT)
 
 # ---- tests (CMocka suites, run by `make test` after the library's) ----------
-HOST_TEST_NAMES := wire log intake replay e2e multi live golden lever
+HOST_TEST_NAMES := wire log intake replay e2e multi live golden lever ckpt loss truthfile config
 HOST_TESTS := $(patsubst %,$(HOST_B)/tests/test_host_%,$(HOST_TEST_NAMES))
-HT_SUPPORT_OBJ := $(HOST_B)/tests/ht_util.o $(HOST_B)/tests/ht_json.o
+HT_SUPPORT_OBJ := $(HOST_B)/tests/ht_util.o $(HOST_B)/tests/ht_json.o $(HOST_B)/gen/gen_json.o
 # sc_gen and host_sim on the library with the lever-arm group (53 states
 # would also take SC_WITH_GSENS): a second build, by a sub-make
 HOST_LEVER_BUILD := $(BUILD)/lever

@@ -22,8 +22,10 @@ void hs_intake_init(hs_intake_t *in, hs_units_t *units)
 
 static void on_turntable(hs_intake_t *in, const selfcal_turntable_t *m)
 {
-    if (in->have_tt_seq && m->seq > in->last_tt_seq + 1) {
-        in->st.turntable_lost += (long)m->seq - (long)in->last_tt_seq - 1;
+    /* modular difference (F7, as F5 in hs_units.c): no overflow, wraps */
+    const int32_t d = (int32_t)((uint32_t)m->seq - (uint32_t)in->last_tt_seq);
+    if (in->have_tt_seq && d > 1) {
+        in->st.turntable_lost += (long)d - 1;
     }
     in->have_tt_seq = 1;
     in->last_tt_seq = m->seq;

@@ -15,7 +15,7 @@ static void num(FILE *f, double v, int digits)
     }
 }
 
-static void str(FILE *f, const char *s)
+void hs_json_str(FILE *f, const char *s)
 {
     fputc('"', f);
     for (; *s != 0; s++) {
@@ -37,9 +37,9 @@ static void parameters(FILE *f, const hs_unit_t *u, const sc_result_t *r)
     fputs("     \"parameters\": [\n", f);
     for (i = 0; i < r->n; i++) {
         fputs("      {\"name\": ", f);
-        str(f, r->name[i]);
+        hs_json_str(f, r->name[i]);
         fputs(", \"unit\": ", f);
-        str(f, r->unit[i]);
+        hs_json_str(f, r->unit[i]);
         fputs(", \"estimate\": ", f);
         num(f, (double)r->value[i], REAL_DIGITS);
         fputs(", \"sigma\": ", f);
@@ -81,7 +81,7 @@ static void unit(FILE *f, const hs_units_t *t, const hs_unit_t *u, const sc_resu
     fputs(",\n", f);
     parameters(f, u, r);
     fputs("     \"name\": ", f);
-    str(f, u->name);
+    hs_json_str(f, u->name);
     fprintf(f, ", \"grade\": \"%s\", \"phase\": \"%s\",\n",
             t->grade == SC_GRADE_MEMS ? "mems" : "nav",
             r->phase == SC_PHASE_RUNNING ? "running" : "wait_static");

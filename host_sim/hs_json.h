@@ -10,6 +10,7 @@
 #ifndef HS_JSON_H
 #define HS_JSON_H
 
+#include <stdio.h>
 #include "hs_units.h"
 #include "hs_intake.h"
 #include "sch_transport.h"
@@ -17,5 +18,9 @@
 /* 0, or -1 if the file cannot be written. */
 int hs_json_write(const char *path, const hs_units_t *units, const hs_intake_stats_t *in,
                   const sch_transport_stats_t *ts);
+
+/* Writes s as a JSON string (quotes, escapes for '"', '\\' and control
+ * characters). */
+void hs_json_str(FILE *f, const char *s);
 
 #endif /* HS_JSON_H */

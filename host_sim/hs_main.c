@@ -15,6 +15,7 @@
 #include "hs_json.h"
 #include "hs_report.h"
 #include "hs_progress.h"
+#include "hs_checkpoint.h"
 #include "sch_channels.h"
 #include "sch_transport.h"
 
@@ -30,6 +31,8 @@ typedef struct {
     sch_transport_t *publisher;   /* NULL: estimates are not published */
     hs_trace_t trace;
     long published, publish_failed;
+    hs_intake_t *intake;
+    hs_ckpt_t *ck;                /* NULL: no --checkpoint */
 } hs_run_t;
 
 static volatile sig_atomic_t g_stop;
@@ -75,6 +78,17 @@ static double stream_seconds(const hs_units_t *t)
     return s;
 }
 
+/* The transport's receiver: a resumed log's first part is dropped (the
+ * checkpoint holds it), everything else goes to the intake. */
+static void on_message(void *user, const char *channel, const uint8_t *data, int len)
+{
+    hs_run_t *run = user;
+    if (run->ck != NULL && hs_ckpt_message(run->ck, channel, data, len)) {
+        return;
+    }
+    hs_intake_message(run->intake, channel, data, len);
+}
+
 /* Reads until the end; 0, or -1 on a transport error. */
 static int run_loop(hs_run_t *run, hs_intake_t *in, const hs_opts_t *o, hs_progress_t *pr)
 {
@@ -91,6 +105,9 @@ static int run_loop(hs_run_t *run, hs_intake_t *in, const hs_opts_t *o, hs_progr
         }
         if (rc == 1) {
             idle_since = live ? hs_wall_now() : idle_since;
+            if (run->ck != NULL && run->ck->skip == 0 && !hs_intake_done(in)) {
+                hs_ckpt_after_message(run->ck, in->units, in);
+            }
         } else if (o->timeout_s > 0.0 && hs_wall_now() - idle_since > o->timeout_s) {
             fprintf(stderr, "host_sim: no message for %g s, ending\n", o->timeout_s);
             return 0;
@@ -111,8 +128,9 @@ static int open_inputs(hs_run_t *run, const hs_opts_t *o, hs_intake_t *in)
         fprintf(stderr, "host_sim: %s\n", err);
         return -1;
     }
-    if (sch_subscribe(run->in, SCH_CH_CALIBRATOR_INPUT, HS_QUEUE_CAPACITY, hs_intake_message,
-                      in) != 0) {
+    run->intake = in;
+    if (sch_subscribe(run->in, SCH_CH_CALIBRATOR_INPUT, HS_QUEUE_CAPACITY, on_message, run) !=
+        0) {
         fprintf(stderr, "host_sim: cannot subscribe to the input channels\n");
         return -1;
     }
@@ -149,12 +167,19 @@ static int finish(hs_run_t *run, const hs_opts_t *o, hs_units_t *units, hs_intak
     if (o->out_json != NULL && hs_json_write(o->out_json, units, &in->st, &ts) != 0) {
         fprintf(stderr, "host_sim: writing the result '%s' failed\n", o->out_json);
         rc = -1;
+    } else if (o->out_json != NULL && run->ck != NULL &&
+               hs_ckpt_json_append(run->ck, o->out_json) != 0) {
+        fprintf(stderr, "host_sim: adding the checkpoint to '%s' failed\n", o->out_json);
+        rc = -1;
     }
     if (!o->quiet) {
         hs_report_print(stdout, units, &in->st, &ts);
         if (run->publisher != NULL) {
             printf("published %ld estimates on %s (%ld failed)\n", run->published,
                    SCH_CH_ESTIMATE, run->publish_failed);
+        }
+        if (run->ck != NULL) {
+            hs_ckpt_report(run->ck, stdout);
         }
     }
     return rc;
@@ -167,7 +192,8 @@ int main(int argc, char **argv)
     hs_units_t *units = malloc(sizeof *units);
     hs_intake_t in;
     hs_progress_t pr;
-    char err[256];
+    hs_ckpt_t ck;
+    char err[4200];
     double wall0;
     int rc;
     if (units == NULL) {
@@ -190,11 +216,30 @@ int main(int argc, char **argv)
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);
     wall0 = hs_wall_now();
+    memset(&ck, 0, sizeof ck);
+    if (o.checkpoint_dir != NULL) {
+        if (hs_ckpt_open(&ck, o.checkpoint_dir, o.checkpoint_every_s, o.checkpoint_sync, err,
+                         sizeof err) != 0) {
+            fprintf(stderr, "host_sim: %s\n", err);
+            hs_units_free(units);
+            free(units);
+            return 1;
+        }
+        ck.live = o.live;
+        run.ck = &ck;
+        if (o.resume) {
+            (void)hs_ckpt_resume(&ck, units, &in, o.live ? NULL : o.log_path);
+        }
+    }
+    units->apriori = o.config_path != NULL ? &o.config.cfg : NULL; /* after any resume */
     rc = open_inputs(&run, &o, &in);
     if (rc == 0) {
         rc = run_loop(&run, &in, &o, &pr);
         if (rc != 0) {
             fprintf(stderr, "host_sim: reading from LCM failed\n");
+        }
+        if (g_stop && run.ck != NULL && ck.skip == 0 && !hs_intake_done(&in)) {
+            (void)hs_ckpt_save(&ck, units, &in); /* stopped: resumable from here */
         }
         hs_units_end(units, -1); /* final estimates of units still open */
         hs_progress_done(&pr);
@@ -211,6 +256,9 @@ int main(int argc, char **argv)
         sch_close(run.publisher);
     }
     sch_close(run.in);
+    if (run.ck != NULL) {
+        hs_ckpt_close(&ck);
+    }
     hs_units_free(units);
     free(units);
     return rc == 0 ? 0 : 1;

@@ -10,6 +10,8 @@ void hs_opts_default(hs_opts_t *o)
     o->grade = SC_GRADE_NAV;
     o->tick_s = 1.0;
     o->progress = -1;
+    o->checkpoint_every_s = 60.0;
+    o->checkpoint_sync = 1;
 }
 
 void hs_opts_usage(FILE *f)
@@ -28,7 +30,14 @@ void hs_opts_usage(FILE *f)
           "  --timeout S        live: give up after S s without any message (default: wait)\n"
           "  --ready-file PATH  create PATH once listening (for scripts)\n"
           "  --progress, --no-progress   progress line on stderr (default: if a terminal)\n"
-          "  --quiet            no report on stdout\n",
+          "  --quiet            no report on stdout\n"
+          "  --config FILE      a priori model from FILE: grade, sigma0 per parameter or\n"
+          "                     group, noise densities, t_ref, estimated groups (docs/HOST.md)\n"
+          "  --checkpoint DIR   save the run (all units) to DIR/host_sim.ckpt, a two-slot\n"
+          "                     record store, every --checkpoint-every S s of stream time\n"
+          "                     (default 60); --checkpoint-no-sync: no fdatasync per write\n"
+          "  --resume           with --checkpoint: start from its newest valid record (a\n"
+          "                     log is skipped up to it); none or damaged: from scratch\n",
           f);
 }
 
@@ -70,6 +79,10 @@ int hs_opts_parse(int argc, char **argv, hs_opts_t *o, char *err, size_t n)
             o->progress = 0;
         } else if (strcmp(a, "--quiet") == 0) {
             o->quiet = 1;
+        } else if (strcmp(a, "--resume") == 0) {
+            o->resume = 1;
+        } else if (strcmp(a, "--checkpoint-no-sync") == 0) {
+            o->checkpoint_sync = 0;
         } else if (v == NULL) {
             snprintf(err, n, "unknown option or missing value: %s", a);
             return -1;
@@ -83,7 +96,17 @@ int hs_opts_parse(int argc, char **argv, hs_opts_t *o, char *err, size_t n)
                 o->trace_csv = v;
             } else if (strcmp(a, "--ready-file") == 0) {
                 o->ready_file = v;
+            } else if (strcmp(a, "--config") == 0) {
+                o->config_path = v;
+            } else if (strcmp(a, "--checkpoint") == 0) {
+                o->checkpoint_dir = v;
+            } else if (strcmp(a, "--checkpoint-every") == 0) {
+                if (num(v, &o->checkpoint_every_s) != 0 || !(o->checkpoint_every_s >= 0.01)) {
+                    snprintf(err, n, "--checkpoint-every: seconds >= 0.01");
+                    return -1;
+                }
             } else if (strcmp(a, "--grade") == 0) {
+                o->grade_given = 1;
                 if (strcmp(v, "nav") == 0) {
                     o->grade = SC_GRADE_NAV;
                 } else if (strcmp(v, "mems") == 0) {
@@ -110,6 +133,16 @@ int hs_opts_parse(int argc, char **argv, hs_opts_t *o, char *err, size_t n)
     }
     if (o->live == (o->log_path != NULL)) {
         snprintf(err, n, "give exactly one of --lcm [URL] and --log FILE");
+        return -1;
+    }
+    if (o->config_path != NULL) {
+        if (hs_config_load(o->config_path, o->grade, o->grade_given, &o->config, err, n) != 0) {
+            return -1;
+        }
+        o->grade = o->config.cfg.grade;
+    }
+    if (o->resume && o->checkpoint_dir == NULL) {
+        snprintf(err, n, "--resume needs --checkpoint DIR");
         return -1;
     }
     if (o->publish && o->live) {

@@ -7,6 +7,7 @@
 #include <stddef.h>
 #include <stdio.h>
 #include "sc_params.h"
+#include "hs_config.h"
 
 typedef struct {
     int live;                 /* --lcm [URL] */
@@ -22,6 +23,13 @@ typedef struct {
     const char *ready_file;   /* created once subscribed (for scripts) */
     int progress;             /* -1 auto (terminal), 0, 1 */
     int quiet;                /* no report on stdout */
+    const char *checkpoint_dir; /* --checkpoint DIR: save the run every checkpoint_every_s */
+    double checkpoint_every_s;  /* of stream time (default 60 s) */
+    int checkpoint_sync;        /* fdatasync every write (default 1; --checkpoint-no-sync) */
+    int resume;                 /* --resume: start from DIR's newest valid checkpoint */
+    int grade_given;            /* --grade was given */
+    const char *config_path;    /* --config FILE: the a priori model (hs_config.h) */
+    hs_config_t config;         /* loaded by hs_opts_parse when config_path is set */
 } hs_opts_t;
 
 void hs_opts_default(hs_opts_t *o);

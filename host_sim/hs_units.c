@@ -69,8 +69,12 @@ static int start_calibration(hs_units_t *t, hs_unit_t *u, const hs_stream_cfg_t 
      * refused here, before the conversion to sc_real_t */
     if (!finite_positive(s->sample_rate_hz) || !finite_positive(s->dtheta_lsb) ||
         !finite_positive(s->dv_lsb) || !finite_positive(s->temp_lsb) ||
-        !isfinite(s->latitude) || !isfinite(s->gravity) ||
-        sc_config_default(&c, t->grade) != SC_OK) {
+        !isfinite(s->latitude) || !isfinite(s->gravity)) {
+        return -1;
+    }
+    if (t->apriori != NULL) {
+        c = *t->apriori; /* host_sim --config: checked by sc_init when it was read */
+    } else if (sc_config_default(&c, t->grade) != SC_OK) {
         return -1;
     }
     /* the stream's own description (INTERFACES.md: never from flags) */

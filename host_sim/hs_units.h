@@ -60,6 +60,8 @@ typedef struct hs_units {
     hs_unit_t unit[HS_MAX_UNITS];   /* sorted by unit_id */
     int n;
     sc_grade_t grade;               /* a priori model of every unit */
+    const sc_config_t *apriori;     /* NULL: the grade's defaults; else this model
+                                       (host_sim --config), stream fields replaced */
     int64_t tick_period_us;
     hs_tick_fn tick;
     void *tick_user;

@@ -1,27 +1,26 @@
 /*
- * ht_json.h - a small JSON reader for the host tests (host_sim's --out
- * files): parses a whole document into a tree.
+ * ht_json.h - JSON for the host tests (host_sim's --out files): the
+ * generator's strict reader (tools/generator/gen_json.h) under the names
+ * the tests use, plus a few accessors.
  */
 #ifndef HT_JSON_H
 #define HT_JSON_H
 
-typedef enum { HJ_NULL, HJ_BOOL, HJ_NUM, HJ_STR, HJ_ARR, HJ_OBJ } hj_type_t;
+#include "gen_json.h"
 
-typedef struct hj {
-    hj_type_t type;
-    double num;          /* HJ_NUM, HJ_BOOL (0/1) */
-    char *str;           /* HJ_STR */
-    int n;               /* HJ_ARR, HJ_OBJ: number of items */
-    struct hj *items;    /* HJ_ARR, HJ_OBJ */
-    char **keys;         /* HJ_OBJ */
-} hj_t;
+typedef gj_t hj_t;
+#define HJ_NULL GJ_NULL
+#define HJ_BOOL GJ_BOOL
+#define HJ_NUM GJ_NUM
+#define HJ_STR GJ_STR
+#define HJ_ARR GJ_ARR
+#define HJ_OBJ GJ_OBJ
 
 /* The document, or NULL if it is not valid JSON. Free with hj_free. */
 hj_t *hj_parse(const char *text);
-void hj_free(hj_t *v);
-
+#define hj_free gj_free
 /* Member of an object (NULL if absent or v is not an object). */
-const hj_t *hj_get(const hj_t *v, const char *key);
+#define hj_get gj_get
 /* Item i of an array (NULL if out of range). */
 const hj_t *hj_at(const hj_t *v, int i);
 /* Number member, or dflt if absent or not a number. */

@@ -13,7 +13,21 @@
 # generator's summary goes to OUT/gen.txt. In loopback mode lcm-logger
 # (when installed) records everything on the network to OUT/recorded.lcmlog,
 # host_sim's SELFCAL_ESTIMATE included. Exit status: non-zero if a process
-# failed or host_sim did not start.
+# failed or host_sim did not start; 77 if a requested qdisc is unavailable.
+#
+# Faults (loopback mode; lcm-logger is then not run):
+#   TC_QDISC="netem loss 2%"   tc qdisc add dev lo root $TC_QDISC (any qdisc:
+#                              "tbf rate 10mbit burst 4kb limit 8kb" too)
+#   HOST_URL_OPTS="&recv_buf_size=65536"   appended to host_sim's URL
+#   HOST_STOP_AT=S HOST_STOP_FOR=S   SIGSTOP host_sim S s after the generator
+#                              started, SIGCONT it S s later
+#   HOST_ARGS="..."            more host_sim options (word-split)
+#   HOST_KILL_AT=S             SIGKILL host_sim S s after the generator started
+#                              and start it again at once with --resume
+#                              (with HOST_ARGS="--checkpoint DIR ...")
+# OUT/net.txt then holds the kernel's view: the qdisc's statistics and the
+# UDP counters of /proc/net/snmp (RcvbufErrors: datagrams dropped because a
+# socket's receive buffer was full).
 set -u
 mode=$1
 shift
@@ -35,10 +49,19 @@ fail() {
     exit 1
 }
 
+faults=""
+[ -n "${TC_QDISC:-}${HOST_URL_OPTS:-}${HOST_STOP_AT:-}${HOST_KILL_AT:-}" ] && faults=1
 ip link set lo up || fail "cannot bring loopback up (root needed)"
 if [ "$mode" = loopback ]; then
     ip link set lo multicast on && ip route add 224.0.0.0/4 dev lo ||
         fail "cannot route multicast over loopback"
+    if [ -n "${TC_QDISC:-}" ]; then
+        # shellcheck disable=SC2086
+        if ! tc qdisc add dev lo root ${TC_QDISC} 2>"$out/tc.txt"; then
+            echo "netns_run: tc qdisc add dev lo root ${TC_QDISC}: $(cat "$out/tc.txt")" >&2
+            exit 77
+        fi
+    fi
 else
     # the calibration PC: a second namespace, held open by a sleeping process
     unshare -n sleep 120 &
@@ -57,32 +80,61 @@ else
     run_hs=(nsenter "$ns")
 fi
 
-rm -f "$out/ready" "$out/live.json"
-"${run_hs[@]}" "$bin/host_sim" --lcm "$url" --out "$out/live.json" --ready-file "$out/ready" \
-    --timeout "${HOST_TIMEOUT:-20}" >"$out/report.txt" 2>"$out/host.txt" &
-hs=$!
-for _ in $(seq 200); do
-    [ -f "$out/ready" ] && break
-    kill -0 "$hs" 2>/dev/null || break
-    sleep 0.02
-done
-[ -f "$out/ready" ] || fail "host_sim did not start: $(cat "$out/host.txt")"
+# shellcheck disable=SC2206
+hs_extra=(${HOST_ARGS:-})
+start_hs() {
+    rm -f "$out/ready"
+    "${run_hs[@]}" "$bin/host_sim" --lcm "$url${HOST_URL_OPTS:-}" --out "$out/live.json" \
+        --ready-file "$out/ready" --timeout "${HOST_TIMEOUT:-20}" "${hs_extra[@]}" "$@" \
+        >"$out/report.txt" 2>>"$out/host.txt" &
+    hs=$!
+    for _ in $(seq 200); do
+        [ -f "$out/ready" ] && break
+        kill -0 "$hs" 2>/dev/null || break
+        sleep 0.02
+    done
+    [ -f "$out/ready" ] || fail "host_sim did not start: $(cat "$out/host.txt")"
+}
+rm -f "$out/live.json" "$out/host.txt"
+start_hs
 logger=""
 rm -f "$out/recorded.lcmlog"
-if [ "$mode" = loopback ] && command -v lcm-logger >/dev/null; then
+if [ "$mode" = loopback ] && [ -z "$faults" ] && command -v lcm-logger >/dev/null; then
     lcm-logger -q -f --lcm-url="$url&recv_buf_size=4194304" "$out/recorded.lcmlog" \
         >"$out/logger.txt" 2>&1 &
     logger=$!
     sleep 0.5 # lcm-logger has no ready signal
 fi
-"$bin/sc_gen" --lcm "$url" "$@" 2>"$out/gen.txt"
+stopper=""
+if [ -n "${HOST_STOP_AT:-}" ]; then
+    (sleep "$HOST_STOP_AT" && kill -STOP "$hs" && sleep "${HOST_STOP_FOR:-2}" &&
+        kill -CONT "$hs") &
+    stopper=$!
+fi
+"$bin/sc_gen" --lcm "$url" "$@" 2>"$out/gen.txt" &
+gen=$!
+if [ -n "${HOST_KILL_AT:-}" ]; then
+    sleep "$HOST_KILL_AT"
+    kill -KILL "$hs"
+    wait "$hs" 2>/dev/null
+    echo "netns_run: host_sim SIGKILLed, restarting it with --resume" >>"$out/host.txt"
+    start_hs --resume
+fi
+wait "$gen"
 gen_rc=$?
+if [ -n "$stopper" ]; then
+    wait "$stopper"
+    kill -CONT "$hs" 2>/dev/null # never leave it stopped
+fi
 wait "$hs"
 hs_rc=$?
 if [ -n "$logger" ]; then
     sleep 0.2
     kill -INT "$logger" 2>/dev/null
     wait "$logger"
+fi
+if [ -n "$faults" ]; then
+    { tc -s qdisc show dev lo; grep '^Udp:' /proc/net/snmp; } >"$out/net.txt" 2>&1
 fi
 [ -n "$peer" ] && kill "$peer" 2>/dev/null
 [ "$gen_rc" = 0 ] || fail "sc_gen failed ($gen_rc): $(cat "$out/gen.txt")"

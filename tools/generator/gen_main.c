@@ -10,6 +10,7 @@
 #include <time.h>
 #include "gen_opts.h"
 #include "gen_stream.h"
+#include "gen_truth.h"
 
 static volatile sig_atomic_t g_stop;
 
@@ -69,6 +70,19 @@ static int generate(int argc, char **argv, sc_sim_config_t *cfg, sc_sim_t *sim, 
                 sc_status_str(s));
         return 2;
     }
+    snprintf(label, sizeof label, "sc_gen %s seed %llu %s",
+             o.grade == SC_GRADE_MEMS ? "mems" : "nav", (unsigned long long)o.seed,
+             gen_profile_name(o.profile));
+    if (o.write_truth_path != NULL) {
+        char comment[1200];
+        snprintf(comment, sizeof comment, "%s%s%s", label,
+                 o.truth_path != NULL ? ", truth from " : "",
+                 o.truth_path != NULL ? o.truth_path : "");
+        if (gen_truth_write(o.write_truth_path, sim, comment, err, sizeof err) != 0) {
+            fprintf(stderr, "sc_gen: %s\n", err);
+            return 1;
+        }
+    }
     emit->t = o.live ? sch_open_live(o.url, 0, err, sizeof err)
                      : sch_open_log(o.log_path, 1, err, sizeof err);
     if (emit->t == NULL) {
@@ -77,9 +91,6 @@ static int generate(int argc, char **argv, sc_sim_config_t *cfg, sc_sim_t *sim, 
     }
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);
-    snprintf(label, sizeof label, "sc_gen %s seed %llu %s",
-             o.grade == SC_GRADE_MEMS ? "mems" : "nav", (unsigned long long)o.seed,
-             gen_profile_name(o.profile));
     memset(&g, 0, sizeof g);
     g.sim = sim;
     g.emit = emit;

@@ -3,6 +3,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "gen_opts.h"
+#include "gen_truth.h"
 
 /* Default pace of live output: the default 37-minute plan in about 37 s. */
 #define GEN_DEFAULT_SPEED 60.0
@@ -46,6 +47,10 @@ void gen_opts_usage(FILE *f)
         "  --gyro-bi DEG_H, --acc-bi MG   bias instability (Gauss-Markov, 600 s; default 0)\n"
         "  --ideal            no noise and (almost) no quantisation\n"
         "  --utime0 US        utime of the start (default 0 for logs, now when live)\n"
+        "  --truth FILE       sensor errors from FILE instead of drawn by seed: host_sim's\n"
+        "                     --out JSON (truth, else estimate; unit k takes unit_id k) or\n"
+        "                     text 'name value' lines, SI (docs/HOST.md)\n"
+        "  --write-truth FILE write the truth used, as text 'name value' lines\n"
         "  --quiet            no summary on stderr\n",
         GEN_DEFAULT_SPEED, SC_SIM_MAX_UNITS);
 }
@@ -99,6 +104,10 @@ int gen_opts_parse(int argc, char **argv, gen_opts_t *o, char *err, size_t n)
             return -1;
         } else if (strcmp(a, "--log") == 0) {
             o->log_path = v;
+        } else if (strcmp(a, "--truth") == 0) {
+            o->truth_path = v;
+        } else if (strcmp(a, "--write-truth") == 0) {
+            o->write_truth_path = v;
         } else if (strcmp(a, "--grade") == 0) {
             if (strcmp(v, "nav") == 0) {
                 o->grade = SC_GRADE_NAV;
@@ -222,5 +231,21 @@ int gen_opts_sim_config(const gen_opts_t *o, sc_sim_config_t *cfg, char *err, si
     cfg->gyro_bi_sigma = o->gyro_bi_degh * SC_SIM_DEGH;
     cfg->acc_bi_sigma = o->acc_bi_mg * 1e-3 * SC_SIM_G0;
     gen_profile_apply(cfg, o->profile);
+    if (o->truth_path != NULL) {
+        gen_truth_file_t *t = malloc(sizeof *t);
+        int rc;
+        if (t == NULL) {
+            snprintf(err, n, "out of memory");
+            return -1;
+        }
+        rc = gen_truth_read(o->truth_path, t, err, n) != 0 ||
+                     gen_truth_apply(t, o->truth_path, cfg, err, n) != 0
+                 ? -1
+                 : 0;
+        free(t);
+        if (rc != 0) {
+            return -1;
+        }
+    }
     return gen_plan_build(cfg, &o->plan, err, n);
 }

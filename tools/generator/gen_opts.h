@@ -34,6 +34,8 @@ typedef struct {
     int have_utime0;
     int64_t utime0;           /* utime of t = 0 (default: 0 for logs, now when live) */
     int quiet;
+    const char *truth_path;   /* --truth FILE: the sensor errors instead of drawing them */
+    const char *write_truth_path; /* --write-truth FILE: the truth used, text form */
 } gen_opts_t;
 
 void gen_opts_default(gen_opts_t *o);
@@ -43,7 +45,8 @@ int gen_opts_parse(int argc, char **argv, gen_opts_t *o, char *err, size_t n);
 
 void gen_opts_usage(FILE *f);
 
-/* The simulator configuration of the options; -1 (reason in err) if invalid. */
+/* The simulator configuration of the options (with --truth, the file's
+ * truth); -1 (reason in err) if invalid. */
 int gen_opts_sim_config(const gen_opts_t *o, sc_sim_config_t *cfg, char *err, size_t n);
 
 #endif /* GEN_OPTS_H */
