@@ -62,11 +62,12 @@ static void counters(FILE *f, const sc_counters_t *c)
             "\"rej_status\": %u, \"rej_duplicate\": %u, \"rej_order\": %u, \"rej_range\": %u, "
             "\"time_anomalies\": %u, \"realignments\": %u, \"cycles\": %u, "
             "\"late_cycles\": %u, \"meas_used\": %u, \"meas_rejected\": %u, "
-            "\"numeric_errors\": %u, \"temp_substituted\": %u, \"no_temperature\": %u},\n",
+            "\"numeric_errors\": %u, \"temp_substituted\": %u, \"no_temperature\": %u, "
+            "\"reinflations\": %u, \"innov_biased\": %u},\n",
             c->samples, c->used, c->lost, c->bridged, c->rej_status, c->rej_duplicate,
             c->rej_order, c->rej_range, c->time_anomalies, c->realignments, c->cycles,
             c->late_cycles, c->meas_used, c->meas_rejected, c->numeric_errors,
-            c->temp_substituted, c->no_temperature);
+            c->temp_substituted, c->no_temperature, c->reinflations, c->innov_biased);
 }
 
 static void unit(FILE *f, const hs_units_t *t, const hs_unit_t *u, const sc_result_t *r)
@@ -82,9 +83,10 @@ static void unit(FILE *f, const hs_units_t *t, const hs_unit_t *u, const sc_resu
     parameters(f, u, r);
     fputs("     \"name\": ", f);
     hs_json_str(f, u->name);
-    fprintf(f, ", \"grade\": \"%s\", \"phase\": \"%s\",\n",
+    fprintf(f, ", \"grade\": \"%s\", \"phase\": \"%s\", \"health\": \"%s\",\n",
             t->grade == SC_GRADE_MEMS ? "mems" : "nav",
-            r->phase == SC_PHASE_RUNNING ? "running" : "wait_static");
+            r->phase == SC_PHASE_RUNNING ? "running" : "wait_static",
+            sc_health_str(r->health));
     counters(f, c);
     fprintf(f,
             "     \"intake\": {\"imu_messages\": %ld, \"seq_lost\": %ld, \"imu_rejected\": %ld, "

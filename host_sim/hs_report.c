@@ -95,6 +95,14 @@ static void unit_report(FILE *f, const hs_units_t *t, const hs_unit_t *u)
                "numeric errors %u, re-alignments %u\n",
             c->cycles, c->late_cycles, c->meas_used, c->meas_rejected, c->numeric_errors,
             c->realignments);
+    fprintf(f, "  filter health: %s%s (covariance re-inflations %u, biased-innovation episodes "
+               "%u, mean nu^2/s %.2f)\n",
+            sc_health_str(r.health),
+            r.health == SC_HEALTH_DIVERGED       ? ": do not use this result"
+            : r.health == SC_HEALTH_INCONSISTENT ? ": estimates may be off by more than their sigmas"
+            : r.health == SC_HEALTH_RECOVERING   ? ": re-inflated recently"
+                                                 : "",
+            c->reinflations, c->innov_biased, (double)r.nis);
     if (u->config_changes > 0) {
         fprintf(f, "  WARNING: %ld imu_config_t differed from the first one (ignored)\n",
                 u->config_changes);

@@ -95,64 +95,73 @@ static void test_noisy_nav_errors_consistent_with_sigmas(void **state)
     assert_true(worst < 4.0);
 }
 
-/* MEMS grade (10 mg, 3000 ppm, 50 deg/h errors): second-order effects of
- * the large errors are not yet all handled (docs/MODEL-NOTES.md, "Open");
- * this records where it stands and fails if it gets worse. Measured:
- * RMS error/sigma 2.6 / 1.1 / 1.7 over seeds 1-3, worst 8.7 sigma. The
- * target is the nav grade's 0.6..1.5 with none beyond 4. */
+/* MEMS grade (10 mg, 3000 ppm, 50 deg/h errors): not yet consistent
+ * (docs/MODEL-NOTES.md, "Open"): integrating through the manual re-mounts
+ * breaks the linearisation for these error sizes. The filter's health
+ * check must say so (biased innovations at the first re-mount: health
+ * SC_HEALTH_INCONSISTENT on every seed), and this records where the
+ * estimates stand, failing if they get worse. Seeds 4-6 are far worse than
+ * 1-3 and are reported apart. The target is the nav grade's 0.6..1.5 with
+ * none beyond 4, and health ok. */
 static void test_noisy_mems_consistency_does_not_regress(void **state)
 {
-    double ss = 0.0, worst = 0.0;
-    int n = 0, k, i;
+    double ss[2] = {0.0, 0.0}, worst[2] = {0.0, 0.0};
+    int n[2] = {0, 0}, k, i;
     (void)state;
-    for (k = 1; k <= 3; k++) {
+    for (k = 1; k <= 6; k++) {
         sc_sim_config_t s;
         sc_config_t c;
+        const int g = k <= 3 ? 0 : 1;
         setup_run(SC_GRADE_MEMS, 0, (uint64_t)k, &s, &c);
         assert_int_equal(run_sim(&s, &c, &g_out), 0);
-        assert_int_equal(g_out.res.counters.reinflations, 0);
         for (i = 0; i < SC_N_PARAMS; i++) {
             const double r = g_out.err[i] / g_out.sigma[i];
-            ss += r * r;
-            n++;
-            if (fabs(r) > worst) {
-                worst = fabs(r);
+            ss[g] += r * r;
+            n[g]++;
+            if (fabs(r) > worst[g]) {
+                worst[g] = fabs(r);
             }
         }
+        printf("    mems seed %d: health %s (biased-innovation episodes %u, reinflations %u)\n", k,
+               sc_health_str(g_out.res.health), g_out.res.counters.innov_biased,
+               g_out.res.counters.reinflations);
+        assert_int_equal(g_out.res.health, SC_HEALTH_INCONSISTENT); /* no false confidence */
     }
-    printf("    noisy mems, 3 seeds: RMS error/sigma %.2f, max %.2f (target 0.6..1.5, < 4: not met)\n",
-           sqrt(ss / n), worst);
-    assert_true(sqrt(ss / n) < 2.5);
-    assert_true(worst < 10.0);
+    printf("    noisy mems, seeds 1-3: RMS error/sigma %.2f, max %.2f; seeds 4-6: RMS %.2f, "
+           "max %.2f (target 0.6..1.5, < 4: not met)\n",
+           sqrt(ss[0] / n[0]), worst[0], sqrt(ss[1] / n[1]), worst[1]);
+    assert_true(sqrt(ss[0] / n[0]) < 2.5 && worst[0] < 10.0);
+    assert_true(sqrt(ss[1] / n[1]) < 12.0 && worst[1] < 50.0);
 }
 
-/* Filter health: a gyro bias jump of 10 deg/h on every axis at 1500 s
- * (nav grade: 10 a priori sigmas, 1000 final sigmas), a sensor fault the
- * constant-bias model cannot follow. The innovation statistics must see it
- * and the result must say so (health not OK), instead of reporting the
- * wrong biases with small sigmas. Measured: a 1 deg/h jump is NOT seen
- * (mean nu^2/s stays 0.92 while the biases end 16 sigma off): the tilt
- * states absorb the drift and the innovations stay white enough; see
- * docs/RELIABILITY.md, "Filter health". */
+/* Filter health: a jump of every gyro bias at 1500 s (nav grade, whose
+ * final gyro-bias sigmas are ~0.01 deg/h), a sensor event the
+ * constant-bias model does not have. The result must not claim health:
+ * 10 deg/h (10 a priori sigmas) and 1 deg/h. Recovery is not claimed (see
+ * docs/RELIABILITY.md 4a). */
 static void test_gyro_bias_jump_is_detected_and_reported(void **state)
 {
     static run_sim_out_t jump_out; /* its inputs must not leak into g_out */
+    const double steps[2] = {10.0, 1.0};
     sc_sim_config_t s;
     sc_config_t c;
-    int i;
+    int k, i;
     (void)state;
-    setup_run(SC_GRADE_NAV, 0, 1, &s, &c);
-    memset(&jump_out, 0, sizeof jump_out);
-    jump_out.step_at_s = 1500.0;
-    for (i = 0; i < 3; i++) {
-        jump_out.gyro_step[i] = 10.0 * 4.84813681109536e-6; /* 10 deg/h */
+    for (k = 0; k < 2; k++) {
+        setup_run(SC_GRADE_NAV, 0, 1, &s, &c);
+        memset(&jump_out, 0, sizeof jump_out);
+        jump_out.step_at_s = 1500.0;
+        for (i = 0; i < 3; i++) {
+            jump_out.gyro_step[i] = steps[k] * 4.84813681109536e-6;
+        }
+        assert_int_equal(run_sim(&s, &c, &jump_out), 0);
+        printf("    gyro bias jump %.0f deg/h at 1500 s: health %s (biased-innovation episodes %u, "
+               "reinflations %u)\n",
+               steps[k], sc_health_str(jump_out.res.health), jump_out.res.counters.innov_biased,
+               jump_out.res.counters.reinflations);
+        assert_true(jump_out.res.health == SC_HEALTH_INCONSISTENT
+                    || jump_out.res.health == SC_HEALTH_DIVERGED);
     }
-    assert_int_equal(run_sim(&s, &c, &jump_out), 0);
-    printf("    gyro bias jump 10 deg/h at 1500 s: reinflations %u, health %d (2: diverged), "
-           "mean nu^2/s %.2f\n",
-           jump_out.res.counters.reinflations, (int)jump_out.res.health, (double)jump_out.res.nis);
-    assert_true(jump_out.res.counters.reinflations >= 1);
-    assert_true(jump_out.res.health != SC_HEALTH_OK);
 }
 
 #if SC_WITH_LEVER

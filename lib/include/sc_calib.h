@@ -25,8 +25,8 @@
  * closes an interval (every filter_period_us) also latches it and applies
  * the feedback, about 11,700; a sample after a short gap bridges up to
  * max_bridge (5) missing samples, so at most about 6x that. sc_step does the
- * filter cycle (rows, structured time update, three measurement updates),
- * about 75,000 (66,000 at -Os). sc_push_temperature about 900. If the caller is late and the latch is still
+ * filter cycle (rows, structured time update, three measurement updates,
+ * health checks), about 75,000 (66,000 at -Os). sc_push_temperature about 900. If the caller is late and the latch is still
  * full when the next interval would close, the open interval simply grows
  * (no data is lost; the late cycle is counted).
  *
@@ -129,6 +129,7 @@ typedef struct {
     uint32_t temp_substituted;  /* cycles where a temperature channel was substituted */
     uint32_t no_temperature;    /* cycles without any valid temperature: propagated only */
     uint32_t reinflations;      /* covariance re-inflated or frame states reset (health) */
+    uint32_t innov_biased;      /* episodes of biased innovations (health) */
 } sc_counters_t;
 
 /* What the filter's own statistics say about the result (sc_step). */
@@ -136,10 +137,16 @@ typedef enum {
     SC_HEALTH_OK = 0,           /* innovations consistent with the covariance */
     SC_HEALTH_RECOVERING = 1,   /* re-inflated within the last SC_HEALTH_NIS_WINDOW
                                    measurements: sigmas larger, estimates settling */
-    SC_HEALTH_DIVERGED = 2      /* re-inflated more than SC_HEALTH_MAX_REINFLATIONS
+    SC_HEALTH_DIVERGED = 2,     /* re-inflated more than SC_HEALTH_MAX_REINFLATIONS
                                    times: the model does not fit this unit (wrong
                                    grade or noise densities, a sensor fault); do
                                    not use the result */
+    SC_HEALTH_INCONSISTENT = 3  /* the innovations were biased at some time
+                                   (counters.innov_biased): something the model
+                                   does not have happened (a bias jump, a
+                                   disturbance, a linearisation that broke down);
+                                   the estimates may be off by more than their
+                                   sigmas: check before using the result */
 } sc_health_t;
 
 typedef enum {
@@ -210,7 +217,7 @@ typedef struct {
     sc_real_t u_hat_latched[3];
     /* health */
     sc_real_t nis;                  /* running mean of nu^2/s */
-    int32_t reject_run;             /* gated measurements in a row */
+    sc_real_t nu_mean[2];           /* running means of nu/sqrt(s), E and N components */
     uint32_t meas_at_reinflation;   /* meas_used + meas_rejected then */
     sc_counters_t cnt;
 } sc_calib_t;
@@ -242,6 +249,9 @@ sc_status_t sc_step(sc_calib_t *c);
 
 /* Estimates, sigmas, a priori sigmas, names and units (SI), counters. */
 sc_status_t sc_get_result(const sc_calib_t *c, sc_result_t *r);
+
+/* "ok", "recovering", "diverged", "inconsistent" (the JSON's words). */
+const char *sc_health_str(sc_health_t h);
 
 /* Navigation mode: the coefficients of a result applied to raw data. */
 typedef struct {

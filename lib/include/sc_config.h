@@ -36,13 +36,18 @@
 #define SC_N_STATES \
     (SC_N_BASE_STATES + 3 * (SC_WITH_LEVER) + 9 * (SC_WITH_GSENS))
 
-/* Filter health (sc_step, docs/RELIABILITY.md "Filter health"). The mean of
- * the normalised innovation squared nu^2/s is tracked over about
- * SC_HEALTH_NIS_WINDOW scalar measurements (expected 1; each term clipped
- * at SC_HEALTH_NIS_CLIP so that one outlier cannot trip it). Above
- * SC_HEALTH_NIS_MAX, or after SC_HEALTH_REJECT_RUN gated measurements in a
- * row, the covariance is re-inflated; after SC_HEALTH_MAX_REINFLATIONS the
- * result reports SC_HEALTH_DIVERGED. An attitude error estimate beyond
+/* Filter health (sc_step, docs/RELIABILITY.md "Filter health"). Two
+ * statistics of the innovations, both expected small when the model fits:
+ * the running mean of nu^2/s over about SC_HEALTH_NIS_WINDOW scalar
+ * measurements (expected 1; each term clipped at SC_HEALTH_NIS_CLIP so that
+ * one outlier cannot trip it), above SC_HEALTH_NIS_MAX; and the running means
+ * of the normalised horizontal innovations nu/sqrt(s) over about
+ * SC_HEALTH_MEAN_WINDOW cycles (expected 0 with a standard deviation of
+ * 1/sqrt(2 window), 0.07 for 100: each term clipped at +-10), whose length
+ * above SC_HEALTH_MEAN_MAX says the estimates lag a change the model does
+ * not have (a bias jump, a linearisation that broke down). Either
+ * re-inflates the covariance; after SC_HEALTH_MAX_REINFLATIONS the result
+ * reports SC_HEALTH_DIVERGED. An attitude error estimate beyond
  * SC_HEALTH_ATT_MAX_MRAD (the small-angle model is then off by more than
  * 0.7 %) re-initialises the frame states. */
 #ifndef SC_HEALTH_NIS_WINDOW
@@ -54,8 +59,11 @@
 #ifndef SC_HEALTH_NIS_MAX
 #define SC_HEALTH_NIS_MAX 4
 #endif
-#ifndef SC_HEALTH_REJECT_RUN
-#define SC_HEALTH_REJECT_RUN 30
+#ifndef SC_HEALTH_MEAN_WINDOW
+#define SC_HEALTH_MEAN_WINDOW 100
+#endif
+#ifndef SC_HEALTH_MEAN_MAX
+#define SC_HEALTH_MEAN_MAX 0.5
 #endif
 #ifndef SC_HEALTH_MAX_REINFLATIONS
 #define SC_HEALTH_MAX_REINFLATIONS 3

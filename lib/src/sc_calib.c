@@ -700,10 +700,8 @@ sc_status_t sc_step(sc_calib_t *c)
                                   o->r_mg2, c->cfg.gate_chi2, &nu, &s);
         if (st == SC_OK) {
             c->cnt.meas_used++;
-            c->reject_run = 0;
         } else if (st == SC_E_REJECTED) {
             c->cnt.meas_rejected++;
-            c->reject_run++;
         } else {
             c->cnt.numeric_errors++;
             continue;
@@ -714,6 +712,11 @@ sc_status_t sc_step(sc_calib_t *c)
                 q = (sc_real_t)SC_HEALTH_NIS_CLIP;
             }
             c->nis += (q - c->nis) * (SC_R(1.0) / (sc_real_t)SC_HEALTH_NIS_WINDOW);
+            if (i < 2) {
+                sc_real_t e = nu / sc_sqrt(s);
+                e = e > SC_R(10.0) ? SC_R(10.0) : (e < SC_R(-10.0) ? SC_R(-10.0) : e);
+                c->nu_mean[i] += (e - c->nu_mean[i]) * (SC_R(1.0) / (sc_real_t)SC_HEALTH_MEAN_WINDOW);
+            }
         }
     }
     /* now relative to what was applied at the latch */
@@ -732,11 +735,16 @@ sc_status_t sc_step(sc_calib_t *c)
  *   operations; a safety net against corrupted memory): it restarts from
  *   its a priori variance.
  * - Innovations too large for the covariance (mean nu^2/s above
- *   SC_HEALTH_NIS_MAX over the window) or SC_HEALTH_REJECT_RUN gated
- *   measurements in a row (the filter has locked itself out): P <- k P
- *   with k the observed mean (at least 2, at most 100), i.e. all D scaled:
- *   exact in U-D form, correlations kept. The mean restarts at 1, so the
- *   next re-inflation needs a window of new evidence.
+ *   SC_HEALTH_NIS_MAX over its window; a filter that gates itself out
+ *   shows here too, every gated term adding at least gate / window):
+ *   P <- k P, k that mean (at least 2, at most 100): all D scaled, exact in
+ *   U-D form, correlations kept. The statistic restarts at 1, so the next
+ *   re-inflation needs a window of new evidence.
+ * - Innovations biased (the running means of the normalised horizontal
+ *   innovations longer than SC_HEALTH_MEAN_MAX: the estimates lag
+ *   something the model does not have, e.g. a bias jump, or a
+ *   linearisation that no longer holds): counted in innov_biased and
+ *   reported as SC_HEALTH_INCONSISTENT; the means restart at 0.
  * - An attitude error estimate beyond SC_HEALTH_ATT_MAX_MRAD: the frame
  *   states restart from their a priori variances (the parameters keep
  *   theirs), as after a re-mount.
@@ -756,16 +764,34 @@ SC_COLD static void check_health(sc_calib_t *c)
         c->cnt.reinflations++;
         c->meas_at_reinflation = nmeas;
     }
-    if (c->nis > (sc_real_t)SC_HEALTH_NIS_MAX || c->reject_run >= SC_HEALTH_REJECT_RUN) {
-        sc_real_t k = c->nis;
-        k = k < SC_R(2.0) ? SC_R(2.0) : (k > SC_R(100.0) ? SC_R(100.0) : k);
-        for (i = 0; i < NS; i++) {
-            c->ud.d[i] *= k;
+    {
+        const sc_real_t m2 = c->nu_mean[0] * c->nu_mean[0] + c->nu_mean[1] * c->nu_mean[1];
+        const sc_real_t mmax = (sc_real_t)SC_HEALTH_MEAN_MAX;
+        sc_real_t k = SC_R(0.0);
+        if (c->nis > (sc_real_t)SC_HEALTH_NIS_MAX) {
+            k = c->nis;
         }
-        c->nis = SC_R(1.0);
-        c->reject_run = 0;
-        c->cnt.reinflations++;
-        c->meas_at_reinflation = nmeas;
+        if (m2 > mmax * mmax) {
+            /* biased innovations: the estimates lag something the model
+             * does not have. Reported, not acted on: re-inflating then
+             * helped some cases (a gyro bias jump) and made others worse
+             * (an imperfect lever-arm model during a re-mount: 2.6 -> 6.3
+             * sigma), docs/RELIABILITY.md 4a */
+            c->cnt.innov_biased++;
+            c->nu_mean[0] = SC_R(0.0);
+            c->nu_mean[1] = SC_R(0.0);
+        }
+        if (k > SC_R(0.0)) {
+            k = k < SC_R(2.0) ? SC_R(2.0) : (k > SC_R(100.0) ? SC_R(100.0) : k);
+            for (i = 0; i < NS; i++) {
+                c->ud.d[i] *= k;
+            }
+            c->nis = SC_R(1.0);
+            c->nu_mean[0] = SC_R(0.0);
+            c->nu_mean[1] = SC_R(0.0);
+            c->cnt.reinflations++;
+            c->meas_at_reinflation = nmeas;
+        }
     }
     {
         const sc_real_t a2 = c->x[SC_X_ATT] * c->x[SC_X_ATT] + c->x[SC_X_ATT + 1] * c->x[SC_X_ATT + 1]
@@ -819,6 +845,8 @@ SC_COLD sc_status_t sc_get_result(const sc_calib_t *c, sc_result_t *r)
     r->nis = c->nis;
     if (c->cnt.reinflations > (uint32_t)SC_HEALTH_MAX_REINFLATIONS) {
         r->health = SC_HEALTH_DIVERGED;
+    } else if (c->cnt.innov_biased > 0u) {
+        r->health = SC_HEALTH_INCONSISTENT;
     } else if (c->cnt.reinflations > 0u
                && c->cnt.meas_used + c->cnt.meas_rejected - c->meas_at_reinflation
                       < (uint32_t)SC_HEALTH_NIS_WINDOW) {
@@ -827,6 +855,22 @@ SC_COLD sc_status_t sc_get_result(const sc_calib_t *c, sc_result_t *r)
         r->health = SC_HEALTH_OK;
     }
     return sc_thermal_get_stats(&c->thermal, &r->thermal);
+}
+
+SC_COLD const char *sc_health_str(sc_health_t h)
+{
+    switch (h) {
+    case SC_HEALTH_OK:
+        return "ok";
+    case SC_HEALTH_RECOVERING:
+        return "recovering";
+    case SC_HEALTH_DIVERGED:
+        return "diverged";
+    case SC_HEALTH_INCONSISTENT:
+        return "inconsistent";
+    default:
+        return "unknown";
+    }
 }
 
 SC_COLD sc_status_t sc_coeffs_from_calib(const sc_calib_t *c, sc_coeffs_t *out)
@@ -928,7 +972,16 @@ SC_COLD static int checkpoint_sane(const sc_calib_t *p)
         }
     }
     (void)memcpy(&v, b + offsetof(sc_calib_t, nis), sizeof v);
-    return sc_isfinite(v) && v >= SC_R(0.0);
+    if (!sc_isfinite(v) || !(v >= SC_R(0.0))) {
+        return 0;
+    }
+    for (i = 0; i < 2; i++) {
+        (void)memcpy(&v, b + offsetof(sc_calib_t, nu_mean) + (size_t)i * sizeof v, sizeof v);
+        if (!sc_isfinite(v)) {
+            return 0;
+        }
+    }
+    return 1;
 }
 
 size_t sc_checkpoint_size(void)

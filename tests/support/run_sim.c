@@ -131,8 +131,7 @@ void run_sim_print(const run_sim_out_t *o)
            o->res.counters.cycles, o->res.counters.meas_used, o->res.counters.meas_rejected,
            o->res.counters.numeric_errors, o->res.counters.realignments,
            o->res.counters.late_cycles, o->res.counters.no_temperature);
-    printf("health %s, mean nu^2/s %.2f, reinflations %u\n",
-           o->res.health == SC_HEALTH_OK ? "ok"
-           : o->res.health == SC_HEALTH_RECOVERING ? "recovering" : "DIVERGED",
-           (double)o->res.nis, o->res.counters.reinflations);
+    printf("health %s, mean nu^2/s %.2f, reinflations %u, biased-innovation episodes %u\n",
+           sc_health_str(o->res.health), (double)o->res.nis, o->res.counters.reinflations,
+           o->res.counters.innov_biased);
 }
