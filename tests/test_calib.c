@@ -95,15 +95,18 @@ static void test_noisy_nav_errors_consistent_with_sigmas(void **state)
     assert_true(worst < 4.0);
 }
 
-/* MEMS grade (10 mg, 3000 ppm, 50 deg/h errors): not yet consistent
- * (docs/MODEL-NOTES.md, "Open"): integrating through the manual re-mounts
- * breaks the linearisation for these error sizes. The filter's health
- * check must say so (biased innovations at the first re-mount: health
- * SC_HEALTH_INCONSISTENT on every seed), and this records where the
- * estimates stand, failing if they get worse. Seeds 4-6 are far worse than
- * 1-3 and are reported apart. The target is the nav grade's 0.6..1.5 with
- * none beyond 4, and health ok. */
-static void test_noisy_mems_consistency_does_not_regress(void **state)
+/* MEMS grade (10 mg, 3000 ppm, 50 deg/h errors): consistent on seeds 1-3
+ * since the tilt states turn with the fed-back azimuth, the scale columns
+ * use the noise-free specific force and |f| - g is weighted for its shared
+ * second-order bias (docs/MODEL-NOTES.md). Measured (double and float):
+ * seeds 1-3 RMS error/sigma 0.88 pooled (0.72 / 0.82 / 1.07), worst 2.6
+ * sigma (before: 1.90, worst 8.7); seeds 4-6, reported apart, RMS 1.51,
+ * worst 7.6 (seed 5, acc.bias.z: a first-cycle product of the cross-axis
+ * scale and the unresolved axial bias, still open; before: RMS 9.3, worst
+ * 39). Health: no re-inflation and no biased innovations on any of them
+ * (before these changes every run showed biased innovations at the first
+ * re-mount), which also means the health check does not see seed 5. */
+static void test_noisy_mems_errors_consistent_with_sigmas(void **state)
 {
     double ss[2] = {0.0, 0.0}, worst[2] = {0.0, 0.0};
     int n[2] = {0, 0}, k, i;
@@ -114,6 +117,8 @@ static void test_noisy_mems_consistency_does_not_regress(void **state)
         const int g = k <= 3 ? 0 : 1;
         setup_run(SC_GRADE_MEMS, 0, (uint64_t)k, &s, &c);
         assert_int_equal(run_sim(&s, &c, &g_out), 0);
+        assert_int_equal(g_out.res.counters.numeric_errors, 0);
+        assert_true(g_out.res.health != SC_HEALTH_DIVERGED);
         for (i = 0; i < SC_N_PARAMS; i++) {
             const double r = g_out.err[i] / g_out.sigma[i];
             ss[g] += r * r;
@@ -125,13 +130,12 @@ static void test_noisy_mems_consistency_does_not_regress(void **state)
         printf("    mems seed %d: health %s (biased-innovation episodes %u, reinflations %u)\n", k,
                sc_health_str(g_out.res.health), g_out.res.counters.innov_biased,
                g_out.res.counters.reinflations);
-        assert_int_equal(g_out.res.health, SC_HEALTH_INCONSISTENT); /* no false confidence */
     }
     printf("    noisy mems, seeds 1-3: RMS error/sigma %.2f, max %.2f; seeds 4-6: RMS %.2f, "
-           "max %.2f (target 0.6..1.5, < 4: not met)\n",
+           "max %.2f (target 0.6..1.5, < 4: met on 1-3, not on 4-6)\n",
            sqrt(ss[0] / n[0]), worst[0], sqrt(ss[1] / n[1]), worst[1]);
-    assert_true(sqrt(ss[0] / n[0]) < 2.5 && worst[0] < 10.0);
-    assert_true(sqrt(ss[1] / n[1]) < 12.0 && worst[1] < 50.0);
+    assert_true(sqrt(ss[0] / n[0]) > 0.6 && sqrt(ss[0] / n[0]) < 1.2 && worst[0] < 3.5);
+    assert_true(sqrt(ss[1] / n[1]) < 2.0 && worst[1] < 10.0);
 }
 
 /* Filter health: a jump of every gyro bias at 1500 s (nav grade, whose
@@ -543,7 +547,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_noise_free_nav_errors_within_sigma),
         cmocka_unit_test(test_noisy_nav_errors_consistent_with_sigmas),
-        cmocka_unit_test(test_noisy_mems_consistency_does_not_regress),
+        cmocka_unit_test(test_noisy_mems_errors_consistent_with_sigmas),
 #if SC_WITH_LEVER
         cmocka_unit_test(test_lever_arm_and_gsens_estimated_within_4_sigma),
 #endif

@@ -324,6 +324,70 @@ static void test_factor_reads_only_upper_triangle(void **state)
     assert_true(same_factor(&a, &b));
 }
 
+/* P := T P T^T, T = [[A, 0], [0, I]]: against the dense product; the
+ * trailing block's factors are untouched; errors leave the factor as it was. */
+static void test_transform_leading_matches_dense_product(void **state)
+{
+    static double P0[NM * NM], Pref[NM * NM], P1[NM * NM];
+    ref_rng_t g;
+    int t;
+    (void)state;
+    ref_rng_seed(&g, 461);
+    for (t = 0; t < 12; t++) {
+        const int n = t < 6 ? NM : 1 + t;
+        const int k = 1 + t % (n < SC_UD_MMAX ? n : SC_UD_MMAX);
+        sc_real_t A[SC_UD_MMAX * SC_UD_MMAX];
+        double Ad[SC_UD_MMAX * SC_UD_MMAX];
+        sc_ud_t ud, ud0;
+        int i, j, m, l;
+        random_factor(&g, n, t % 2 ? 1e6 : 1e2, &ud, P0);
+        ud0 = ud;
+        for (i = 0; i < k * k; i++) {
+            /* a rotation-like matrix: identity plus a random part */
+            A[i] = (sc_real_t)((i % (k + 1) == 0 ? 1.0 : 0.0) + 0.3 * (ref_rng_uniform(&g) - 0.5));
+            Ad[i] = (double)A[i];
+        }
+        /* Pref = T P0 T^T */
+        for (i = 0; i < n; i++) {
+            for (j = 0; j < n; j++) {
+                double s = 0.0;
+                for (m = 0; m < n; m++) {
+                    const double ti = i < k ? (m < k ? Ad[i * k + m] : 0.0) : (m == i ? 1.0 : 0.0);
+                    if (ti == 0.0) {
+                        continue;
+                    }
+                    for (l = 0; l < n; l++) {
+                        const double tj = j < k ? (l < k ? Ad[j * k + l] : 0.0) : (l == j ? 1.0 : 0.0);
+                        s += ti * P0[m * n + l] * tj;
+                    }
+                }
+                Pref[i * n + j] = s;
+            }
+        }
+        assert_int_equal(sc_ud_transform_leading(&ud, k, A), SC_OK);
+        ud_to_double(&ud, P1);
+        assert_true(p_close(n, P1, Pref, TOL_P, NULL));
+        for (j = k; j < n; j++) {
+            for (i = k; i < j; i++) {
+                assert_true(ud.u[SC_UD_IDX(i, j)] == ud0.u[SC_UD_IDX(i, j)]);
+            }
+            assert_true(ud.d[j] == ud0.d[j]);
+        }
+        ud = ud0;
+        assert_int_equal(sc_ud_transform_leading(&ud, 0, A), SC_E_DIM);
+        assert_int_equal(sc_ud_transform_leading(&ud, SC_UD_MMAX + 1, A), SC_E_DIM);
+        assert_int_equal(sc_ud_transform_leading(NULL, k, A), SC_E_ARG);
+        assert_int_equal(sc_ud_transform_leading(&ud, k, NULL), SC_E_ARG);
+        A[0] = (sc_real_t)NAN;
+        assert_int_equal(sc_ud_transform_leading(&ud, k, A), SC_E_NAN);
+        for (i = 0; i < k * k; i++) {
+            A[i] = (sc_real_t)0.0; /* singular */
+        }
+        assert_int_equal(sc_ud_transform_leading(&ud, k, A), SC_E_NOT_POSDEF);
+        assert_true(same_factor(&ud, &ud0));
+    }
+}
+
 static void test_to_cov_and_variances_match_factors(void **state)
 {
     static double P0[NM * NM], Pc[NM * NM];
@@ -1573,6 +1637,7 @@ int main(void)
         cmocka_unit_test(test_rank1_matches_dense_sum),
         cmocka_unit_test(test_add_diag_matches_rank1_with_unit_vector),
         cmocka_unit_test(test_reset_leading_gives_fresh_uncorrelated_leading_states),
+        cmocka_unit_test(test_transform_leading_matches_dense_product),
         cmocka_unit_test(test_float32_stress_ud_stays_posdef_where_conventional_fails),
         cmocka_unit_test(test_reconstruction_check_catches_nudged_U_element),
         cmocka_unit_test(test_bierman_check_catches_scaled_D),

@@ -113,7 +113,11 @@ typedef struct {
 void sc_model_acc_reset(sc_model_acc_t *a, sc_real_t split_s);
 
 /* Adds one sample: C' at the sample's midpoint, compensated increments,
- * dt_s its length. Not after sc_model_acc_finish. */
+ * dt_s its length. Not after sc_model_acc_finish. dv is the specific-force
+ * increment the scale and misalignment columns (and the g-sensitivity
+ * ones) are built on: the library passes the noise-free g C'^T e3 dt rather
+ * than the measured increment, whose noise is also in z
+ * (docs/MODEL-NOTES.md). */
 void sc_model_acc_sample(sc_model_acc_t *a, const sc_real_t C[9],
                          const sc_real_t dtheta[3], const sc_real_t dv[3], sc_real_t dt_s);
 
@@ -134,6 +138,9 @@ typedef struct {
     sc_real_t z[3];
     sc_real_t r_mg2;
     sc_real_t q_att_mrad2; /* attitude process noise over the interval, mrad^2 */
+    sc_real_t r3_mg2;      /* variance the |f| - g component is used with: r_mg2
+                              from sc_model_build, plus sc_step's shared
+                              second-order term (docs/MODEL-NOTES.md) */
 } sc_model_rows_t;
 
 typedef struct {

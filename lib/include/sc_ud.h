@@ -14,6 +14,7 @@
  *   sc_ud_rank1_update           P + c v v^T (Agee-Turner), c >= 0     n^2
  *   sc_ud_add_diag               P + q e_k e_k^T                        k^2
  *   sc_ud_reset_leading          fresh variances for the first k states k n (stores)
+ *   sc_ud_transform_leading      P := T P T^T, T = [[A, 0], [0, I]]      k^2 n
  *
  * Storage. U's strictly upper triangle is packed column by column:
  *   U(i, j), 0 <= i < j < n, lives at u[SC_UD_IDX(i, j)] = u[j*(j-1)/2 + i],
@@ -43,7 +44,8 @@
  *     re-initialised with sc_ud_init_diag or sc_ud_factor):
  *       * sc_ud_factor when the dense P turns out not to be positive definite
  *         (the old contents are already overwritten: factor is an init);
- *       * sc_ud_bierman_update / sc_ud_rank1_update / sc_ud_add_diag when a
+ *       * sc_ud_bierman_update / sc_ud_rank1_update / sc_ud_add_diag /
+ *         sc_ud_transform_leading when a
  *         result overflows to +-inf after all inputs were checked, or the
  *         factor held a non-finite U element on entry (rank-one only). With
  *         finite factors this needs |P| entries near the real type's range
@@ -278,5 +280,20 @@ sc_status_t sc_ud_reset_leading(sc_ud_t *ud, int k, const sc_real_t *var);
  * Errors: SC_E_ARG (NULL), SC_E_DIM (k outside 1..n). Cost: k^2 n / 2.
  */
 sc_status_t sc_ud_cov_leading(const sc_ud_t *ud, int k, sc_real_t *P);
+
+/*
+ * sc_ud_transform_leading: P := T P T^T with T = [[A, 0], [0, I]], A k x k
+ * (row-major), 1 <= k <= SC_UD_MMAX: a linear change of the first k states
+ * only (e.g. turning two of them by a known angle). With U partitioned as
+ * in the structured time update, T U = [[A Ua, A Uab], [0, Ub]], so Ub and
+ * Db stay, the cross block becomes A Uab and only the k x k block
+ * A Ua Da Ua^T A^T is re-factored. Exact. Errors (factor unchanged):
+ * SC_E_ARG (NULL), SC_E_DIM (k), SC_E_NAN (non-finite A or leading block),
+ * SC_E_NOT_POSDEF (A singular); a cross block that overflows to +-inf
+ * (impossible for finite factors and a rotation) leaves the factor INVALID,
+ * like the rank-one updates. Cost: k^2 (n - k) multiply-adds plus O(k^3):
+ * about 170 for k = 2, n = 41 (about 1,200 x86-64 instructions, float).
+ */
+sc_status_t sc_ud_transform_leading(sc_ud_t *ud, int k, const sc_real_t *A);
 
 #endif /* SC_UD_H */

@@ -24,6 +24,10 @@
 #define NS SC_N_STATES
 #define MRAD SC_R(1e-3)
 #define DEGH SC_R(4.84813681109536e-6)
+/* How long the second-order term of the |f| - g component stays the same
+ * bias: the error along the table axis is resolved only when the axis
+ * changes, so a cycle (about 660 s in the default plan). */
+#define SC_MAG_SHARED_S SC_R(600.0)
 
 /* ---------------------------------------------------------------- config */
 
@@ -353,7 +357,7 @@ static sc_status_t integrate(sc_calib_t *c, const int32_t dth[3], const int32_t 
 {
     const sc_real_t dt = (sc_real_t)dt_us * SC_R(1e-6);
     const sc_real_t *const P = c->C_prev;
-    sc_real_t raw_th[3], raw_v[3], cth[3], cv[3], du[3], v[3];
+    sc_real_t raw_th[3], raw_v[3], cth[3], cv[3], du[3], v[3], v_m[3];
     sc_status_t st;
     int i;
     for (i = 0; i < 3; i++) {
@@ -379,7 +383,18 @@ static sc_status_t integrate(sc_calib_t *c, const int32_t dth[3], const int32_t 
         c->cnt.numeric_errors++;
         return st;
     }
-    sc_model_acc_sample(&c->acc, c->C_prev, c->sd.dtheta_prev, c->sd.dv_prev, dt);
+    /* The scale and misalignment columns of H multiply the specific force
+     * of each sample. The measured increment carries the sample's noise,
+     * and that same noise is in the interval's measurement z: the filter
+     * would regress z on its own noise and pull the scale factors towards
+     * -1 (MEMS grade, at rest: 65 ppm/s on acc.gamma.xx, 5 % by the end of
+     * the first cycle). The columns are built on the noise-free specific
+     * force the computed frame implies, g C'^T e3 (what the increment is
+     * without noise to within the unresolved tilt; docs/MODEL-NOTES.md). */
+    for (i = 0; i < 3; i++) {
+        v_m[i] = c->cfg.gravity * dt * P[6 + i];
+    }
+    sc_model_acc_sample(&c->acc, P, c->sd.dtheta_prev, v_m, dt);
     c->duration_s += dt;
     return SC_OK;
 }
@@ -606,11 +621,34 @@ int sc_pending(const sc_calib_t *c)
 
 static void check_health(sc_calib_t *c);
 
+/* The latch turned the computed frame about its vertical by the azimuth
+ * it applied, psi. The tilt states are the tilt as that frame sees it (H
+ * has z = x x f_ref), so they turn with it: x_h <- R(-psi) x_h, in the mean
+ * and in P. Without this the filter takes the known combination
+ * g x_h + C' b_a as changed by psi e3 x C' b_a and learns about the tilt
+ * and the horizontal accelerometer errors separately from nothing
+ * (docs/MODEL-NOTES.md: with the two other MEMS changes, RMS error/sigma
+ * over seeds 1-3 1.07 without, 0.88 with it). Once per cycle, about 2,000
+ * instructions on the Cortex-M4F (compiled for size). */
+static void turn_tilt(sc_calib_t *c, sc_real_t psi)
+{
+    const sc_real_t cs = sc_cos(psi), sn = sc_sin(psi);
+    const sc_real_t T[4] = {cs, sn, -sn, cs};
+    const sc_real_t a0 = c->x[SC_X_ATT + 0], a1 = c->x[SC_X_ATT + 1];
+    if (sc_ud_transform_leading(&c->ud, 2, T) == SC_OK) {
+        c->x[SC_X_ATT + 0] = cs * a0 + sn * a1;
+        c->x[SC_X_ATT + 1] = -sn * a0 + cs * a1;
+    } else {
+        c->cnt.numeric_errors++;
+    }
+}
+
 sc_status_t sc_step(sc_calib_t *c)
 {
     sc_model_env_t env;
     sc_model_rows_t *o;
     sc_real_t xa[3], x_applied[NS];
+    sc_real_t r_mag = SC_R(0.0);
     sc_status_t st;
     int i, k, nmeas;
     if (c == NULL) {
@@ -680,8 +718,22 @@ sc_status_t sc_step(sc_calib_t *c)
         const sc_real_t k2 = SC_R(0.5) * c->cfg.gravity * MRAD * MRAD
                              / sc_state_info(SC_X_ACC_BIAS)->si_per_unit;
         nmeas = 3;
+        r_mag = o->r_mg2;
         if (sc_ud_cov_leading(&c->ud, 2, Pt) == SC_OK) {
-            const sc_real_t e2 = k2 * (c->x[0] * c->x[0] + c->x[1] * c->x[1] + Pt[0] + Pt[3]);
+            const sc_real_t x0 = c->x[0], x1 = c->x[1];
+            const sc_real_t e2 = k2 * (x0 * x0 + x1 * x1 + Pt[0] + Pt[3]);
+            /* When used, the same term is still a bias shared by the
+             * measurements of a whole cycle (the error along the table
+             * axis stays unresolved until the axis changes): its spread,
+             * var(q) = k2^2 (2 tr(Pt^2) + 4 x^T Pt x) for q = g |x_h|^2 / 2,
+             * enters R as if spread over SC_MAG_SHARED_S of measurements,
+             * so that no cycle can learn more from the magnitude than
+             * that bias allows (docs/MODEL-NOTES.md). */
+            const sc_real_t vq = k2 * k2
+                * (SC_R(2.0) * (Pt[0] * Pt[0] + SC_R(2.0) * Pt[1] * Pt[1] + Pt[3] * Pt[3])
+                   + SC_R(4.0) * (x0 * (Pt[0] * x0 + Pt[1] * x1) + x1 * (Pt[2] * x0 + Pt[3] * x1)));
+            r_mag = o->r_mg2 + SC_MAG_SHARED_S / c->acc_latched.T * vq;
+            o->r3_mg2 = r_mag;
             if (e2 * e2 > SC_R(0.09) * o->r_mg2) {
                 nmeas = 2;
                 c->cnt.meas_deferred++;
@@ -697,7 +749,7 @@ sc_status_t sc_step(sc_calib_t *c)
     for (i = 0; i < nmeas; i++) {
         sc_real_t nu = SC_R(0.0), s = SC_R(1.0);
         st = sc_ud_bierman_update(&c->ud, c->x, &o->H[i * NS], o->z[i],
-                                  o->r_mg2, c->cfg.gate_chi2, &nu, &s);
+                                  i == 2 ? r_mag : o->r_mg2, c->cfg.gate_chi2, &nu, &s);
         if (st == SC_OK) {
             c->cnt.meas_used++;
         } else if (st == SC_E_REJECTED) {
@@ -724,6 +776,9 @@ sc_status_t sc_step(sc_calib_t *c)
         if (i >= 3 || c->att_applied) {
             c->x[i] -= x_applied[i];
         }
+    }
+    if (c->att_applied != 0 && x_applied[SC_X_ATT + 2] != SC_R(0.0)) {
+        turn_tilt(c, x_applied[SC_X_ATT + 2] * MRAD);
     }
     check_health(c);
     c->cnt.cycles++;

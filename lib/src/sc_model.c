@@ -512,6 +512,7 @@ sc_status_t sc_model_build(const sc_model_acc_t *a, const sc_comp_t *c,
     o->r_mg2 = (env->acc_vrw * env->acc_vrw / T
                 + env->dv_lsb * env->dv_lsb / (SC_R(6.0) * T * T)) / (mg * mg);
     o->q_att_mrad2 = env->gyro_arw * env->gyro_arw * T / (si(SC_X_ATT) * si(SC_X_ATT));
+    o->r3_mg2 = o->r_mg2;
 
     for (i = 0; i < 3; i++) {
         if (!sc_isfinite(o->z[i])) {

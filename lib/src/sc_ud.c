@@ -844,3 +844,91 @@ SC_COLD sc_status_t sc_ud_cov_leading(const sc_ud_t *ud, int k, sc_real_t *P)
     }
     return SC_OK;
 }
+
+sc_status_t sc_ud_transform_leading(sc_ud_t *ud, int k, const sc_real_t *A)
+{
+    sc_real_t M[SC_UD_MMAX * SC_UD_MMAX], Q[SC_UD_MMAX * SC_UD_MMAX];
+    sc_real_t ua[SC_UD_MMAX * SC_UD_MMAX], da[SC_UD_MMAX];
+    sc_real_t sum = SC_R(0.0);
+    int i, j, m, col;
+    if (ud == NULL || A == NULL) {
+        return SC_E_ARG;
+    }
+    if (ud->n < 1 || ud->n > SC_UD_NMAX || k < 1 || k > SC_UD_MMAX || k > ud->n) {
+        return SC_E_DIM;
+    }
+    for (i = 0; i < k * k; i++) {
+        if (!sc_isfinite(A[i])) {
+            return SC_E_NAN;
+        }
+    }
+    /* M = A Ua (Ua unit upper triangular), Q = M Da M^T */
+    for (i = 0; i < k; i++) {
+        for (j = 0; j < k; j++) {
+            sc_real_t s = A[i * k + j];
+            for (m = 0; m < j; m++) {
+                s += A[i * k + m] * ud->u[SC_UD_IDX(m, j)];
+            }
+            M[i * k + j] = s;
+        }
+    }
+    for (i = 0; i < k; i++) {
+        for (j = i; j < k; j++) {
+            sc_real_t s = SC_R(0.0);
+            for (m = 0; m < k; m++) {
+                s += M[i * k + m] * M[j * k + m] * ud->d[m];
+            }
+            Q[i * k + j] = s;
+            Q[j * k + i] = s;
+        }
+    }
+    /* Q = Ua' Da' Ua'^T, columns from the last (the U-D convention) */
+    for (j = k - 1; j >= 0; j--) {
+        sc_real_t s = Q[j * k + j];
+        for (m = j + 1; m < k; m++) {
+            s -= ua[j * k + m] * ua[j * k + m] * da[m];
+        }
+        if (!sc_isfinite(s)) {
+            return SC_E_NAN;
+        }
+        if (!(s > SC_R(0.0))) {
+            return SC_E_NOT_POSDEF;
+        }
+        da[j] = s;
+        for (i = 0; i < j; i++) {
+            sc_real_t t = Q[i * k + j];
+            for (m = j + 1; m < k; m++) {
+                t -= ua[i * k + m] * ua[j * k + m] * da[m];
+            }
+            ua[i * k + j] = t / s;
+        }
+    }
+    /* the cross block A Uab, column by column (column col's first k
+     * entries are contiguous in the packed storage) */
+    for (col = k; col < ud->n; col++) {
+        sc_real_t *uc = &ud->u[SC_UD_IDX(0, col)];
+        sc_real_t v[SC_UD_MMAX];
+        for (i = 0; i < k; i++) {
+            sc_real_t s = SC_R(0.0);
+            for (m = 0; m < k; m++) {
+                s += A[i * k + m] * uc[m];
+            }
+            v[i] = s;
+        }
+        for (i = 0; i < k; i++) {
+            uc[i] = v[i];
+            sum += v[i]; /* not finite iff some v is (or all of them near overflow) */
+        }
+    }
+    if (!sc_isfinite(sum)) {
+        ud->n = 0; /* overflow from finite inputs: the factor is invalid */
+        return SC_E_NAN;
+    }
+    for (j = 0; j < k; j++) {
+        ud->d[j] = da[j];
+        for (i = 0; i < j; i++) {
+            ud->u[SC_UD_IDX(i, j)] = ua[i * k + j];
+        }
+    }
+    return SC_OK;
+}

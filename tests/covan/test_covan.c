@@ -3,7 +3,9 @@
  * model on the same plan: P form, Phi P Phi^T + Q, Joseph-form scalar
  * updates, built from the library's own rows (sc_calib_t.rows after each
  * sc_step) and mirroring the library's decisions in that cycle (how many of
- * the three components it used, from its counters).
+ * the three components it used, from its counters; the variance the third
+ * was used with, rows.r3_mg2; the turn of the tilt states by the azimuth the
+ * latch applied).
  *
  * Tolerance on every sigma (41 states, every cycle): 1e-6 relative in the
  * double build; in the float build the U-D factors are float32 while the
@@ -30,6 +32,7 @@ typedef struct {
     int init;
     double P[N * N], M[N * N];
     sc_counters_t before;
+    double psi; /* azimuth the latch applied (rad), 0 if none */
     double max_rel;
     int max_at_cycle, max_state;
     long steps, updates, deferred;
@@ -138,6 +141,7 @@ static void hook(void *user, const sc_calib_t *cal, int post)
             d->init = 1;
         }
         d->before = cal->cnt;
+        d->psi = cal->att_applied ? (double)cal->x[SC_X_ATT + 2] * 1e-3 : 0.0;
         return;
     }
     {
@@ -163,8 +167,23 @@ static void hook(void *user, const sc_calib_t *cal, int post)
             for (i = 0; i < N; i++) {
                 h[i] = (double)o->H[k * N + i];
             }
-            joseph(d, h, (double)o->r_mg2);
+            joseph(d, h, k == 2 ? (double)o->r3_mg2 : (double)o->r_mg2);
             d->updates++;
+        }
+        if (d->psi != 0.0) {
+            /* the tilt states turn with the frame: P <- T P T^T, rows and
+             * columns 0, 1 by R(-psi) */
+            const double cs = cos(d->psi), sn = sin(d->psi);
+            for (i = 0; i < N; i++) {
+                const double a = d->P[0 * N + i], b = d->P[1 * N + i];
+                d->P[0 * N + i] = cs * a + sn * b;
+                d->P[1 * N + i] = -sn * a + cs * b;
+            }
+            for (i = 0; i < N; i++) {
+                const double a = d->P[i * N + 0], b = d->P[i * N + 1];
+                d->P[i * N + 0] = cs * a + sn * b;
+                d->P[i * N + 1] = -sn * a + cs * b;
+            }
         }
         d->steps++;
         assert_int_equal(sc_ud_variances(&cal->ud, var), SC_OK);

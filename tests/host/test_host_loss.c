@@ -43,6 +43,7 @@ static int namespaces_available(void)
 /* sc_gen's summary: how many messages of each kind it published. */
 typedef struct {
     long imu, temperature, config, truth, turntable, control;
+    long failed; /* publications the sender's transport refused (ENOBUFS under tbf) */
 } gen_sent_t;
 
 static void parse_gen(gen_sent_t *g)
@@ -56,10 +57,11 @@ static void parse_gen(gen_sent_t *g)
     p = strchr(p, ':');
     assert_non_null(p);
     assert_int_equal(sscanf(p, ": %ld IMU samples (%ld missing from seq), %ld temperature, %ld "
-                               "config, %ld truth, %ld turntable, %ld control",
+                               "config, %ld truth, %ld turntable, %ld control; %ld publications "
+                               "failed",
                             &g->imu, &missing, &g->temperature, &g->config, &g->truth,
-                            &g->turntable, &g->control),
-                     7);
+                            &g->turntable, &g->control, &g->failed),
+                     8);
     assert_int_equal(missing, 0);
     free(t);
 }
@@ -139,7 +141,18 @@ static void check(const char *label, double min_lost_frac, double max_lost_frac)
     assert_int_equal(hj_num(r.input, "malformed", -1), 0);
     assert_int_equal(u->lost_samples, seq_lost);
     assert_int_equal(u->samples, received);
-    assert_true(dropped - u->lost_samples >= 0);
+    /* a sample that arrives after a later one (reordered on the way) is
+     * received, counted lost when the later one showed the gap, and then
+     * rejected as out of order: lost over-counts the network's drops by
+     * exactly those */
+    {
+        const hj_t *cn = hj_get(u->json, "counters");
+        const long rej_order = (long)hj_num(cn, "rej_order", -1);
+        printf("    %s: %ld publications refused at the sender, %ld samples arrived out of "
+               "order\n", label, g.failed, rej_order);
+        assert_true(rej_order >= 0);
+        assert_true(dropped - (u->lost_samples - rej_order) >= 0);
+    }
     assert_true(dropped - u->lost_samples <= EDGE_TOLERANCE);
     assert_true((double)u->lost_samples >= min_lost_frac * (double)g.imu);
     assert_true((double)u->lost_samples <= max_lost_frac * (double)g.imu);
