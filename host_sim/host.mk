@@ -6,7 +6,7 @@
 #   make demo          generator -> LCM (UDP multicast, loopback) -> host_sim -> report, plot
 #   make host          build sc_gen and host_sim ($(BUILD)/host)
 #   make host-rtf      real-time factor of host_sim --log on a one-hour 100 Hz log
-#   make host-accuracy accuracy tables, nav grade, self-heating and chamber
+#   make host-accuracy accuracy tables, nav and mems grades (GRADES=), self-heating and chamber
 #   make host-golden   regenerate the golden regression's expected results (deliberate!)
 #   make host-lever    sc_gen and host_sim on the library with the lever-arm group
 

@@ -1,8 +1,8 @@
 /* test_host_e2e.c - end to end through a log file: sc_gen -> LCM log ->
- * host_sim -> result JSON, nav grade, default three-cycle plan (37 min at
+ * host_sim -> result JSON, both grades, default three-cycle plan (37 min at
  * 100 Hz), in both temperature regimes (self-heating record, thermal
  * chamber), several seeds: every parameter within 4 sigma of the truth,
- * and the normalised errors consistent with the sigmas. */
+ * the normalised errors consistent with the sigmas, and health ok. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -25,7 +25,7 @@ static void run(const char *gen_args, const char *hs_args, ht_result_t *r)
     assert_true(hj_num(r->input, "end", 0) == 1);
 }
 
-static void nav_regime(const char *profile)
+static void regime(const char *grade, const char *profile)
 {
     const int seeds[] = {1, 2, 3};
     double ss = 0.0, worst = 0.0;
@@ -36,8 +36,11 @@ static void nav_regime(const char *profile)
         const ht_unit_t *u;
         const char *wname = "";
         double w;
-        snprintf(args, sizeof args, "--grade nav --profile %s --seed %d", profile, seeds[k]);
-        run(args, "--grade nav", &r);
+        char hs_args[32];
+        snprintf(args, sizeof args, "--grade %s --profile %s --seed %d", grade, profile,
+                 seeds[k]);
+        snprintf(hs_args, sizeof hs_args, "--grade %s", grade);
+        run(args, hs_args, &r);
         u = &r.unit[0];
         assert_int_equal(u->n, 36);
         assert_int_equal(u->samples, 222000);
@@ -45,14 +48,19 @@ static void nav_regime(const char *profile)
         assert_int_equal(u->rejected_samples, 0);
         assert_true(fabs(u->t_ref - 25.0) < 1e-12);
         w = ht_worst_z(u, &ss, &n, &wname);
-        snprintf(label, sizeof label, "nav %s seed %d", profile, seeds[k]);
+        snprintf(label, sizeof label, "%s %s seed %d", grade, profile, seeds[k]);
+        {
+            const char *h = hj_str(u->json, "health");
+            assert_non_null(h);
+            assert_string_equal(h, "ok");
+        }
         ht_print_unit(label, u, 3.0);
         worst = fmax(worst, w);
         assert_true(w < 4.0);
         ht_free_result(&r);
     }
-    printf("    nav %s, 3 seeds x 36 parameters: RMS |error|/sigma %.2f, worst %.2f\n", profile,
-           sqrt(ss / n), worst);
+    printf("    %s %s, 3 seeds x 36 parameters: RMS |error|/sigma %.2f, worst %.2f\n", grade,
+           profile, sqrt(ss / n), worst);
     assert_int_equal(n, 3 * 36);
     assert_true(sqrt(ss / n) > 0.6 && sqrt(ss / n) < 1.5);
 }
@@ -60,13 +68,27 @@ static void nav_regime(const char *profile)
 static void test_nav_self_heating_within_4_sigma(void **state)
 {
     (void)state;
-    nav_regime("self-heating");
+    regime("nav", "self-heating");
 }
 
 static void test_nav_chamber_within_4_sigma(void **state)
 {
     (void)state;
-    nav_regime("chamber");
+    regime("nav", "chamber");
+}
+
+/* Measured: self-heating RMS 0.71 / 0.82 / 1.07 (worst 2.6), chamber 0.87 /
+ * 0.85 / 0.81 (worst 2.2) over seeds 1-3. */
+static void test_mems_self_heating_within_4_sigma(void **state)
+{
+    (void)state;
+    regime("mems", "self-heating");
+}
+
+static void test_mems_chamber_within_4_sigma(void **state)
+{
+    (void)state;
+    regime("mems", "chamber");
 }
 
 int main(void)
@@ -74,7 +96,9 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_nav_self_heating_within_4_sigma),
         cmocka_unit_test(test_nav_chamber_within_4_sigma),
+        cmocka_unit_test(test_mems_self_heating_within_4_sigma),
+        cmocka_unit_test(test_mems_chamber_within_4_sigma),
     };
-    return cmocka_run_group_tests_name("host: end to end through a log, nav grade", tests, NULL,
+    return cmocka_run_group_tests_name("host: end to end through a log, both grades", tests, NULL,
                                        NULL);
 }

@@ -53,7 +53,7 @@ FUZZ_B := build/fuzz
 FUZZ_FLAGS := -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
 FUZZ_LIB_SRC := $(wildcard lib/src/*.c)
 FUZZ_HOST_SRC := $(filter-out host_sim/hs_main.c,$(wildcard host_sim/*.c)) \
-                 $(wildcard port/host/sch_*.c)
+                 $(wildcard port/host/sch_*.c) port/host/port_posix.c
 
 $(FUZZ_B)/fuzz_intake: fuzz/fuzz_intake.c fuzz/fuzz_common.h $(FUZZ_LIB_SRC)
 	@mkdir -p $(FUZZ_B)
@@ -69,7 +69,7 @@ $(FUZZ_B)/fuzz_wire: fuzz/fuzz_wire.c fuzz/fuzz_common.h $(FUZZ_LIB_SRC) $(FUZZ_
                      $(LCMGEN_DIR)/.stamp
 	@mkdir -p $(FUZZ_B)
 	$(FUZZ_CC) $(FUZZ_FLAGS) -std=c99 -D_POSIX_C_SOURCE=200809L -Ilib/include -DSC_REAL_DOUBLE=1 \
-	    -Ifuzz -Iport/host -Ihost_sim -Itools/sim -isystem $(LCMGEN_DIR) $< $(FUZZ_LIB_SRC) \
+	    -Ifuzz -Iport -Iport/host -Ihost_sim -Itools/sim -isystem $(LCMGEN_DIR) $< $(FUZZ_LIB_SRC) \
 	    $(FUZZ_HOST_SRC) $(LCMGEN_C) -llcm -lm -o $@
 
 # Each harness runs FUZZ_SECONDS on a scratch copy of its committed corpus

@@ -5,41 +5,18 @@
 #include <stdlib.h>
 #include <string.h>
 #include <math.h>
-#include "covan_core.h"
+#include "covan_opt.h"
 
 static void usage(void)
 {
-    puts("usage: covan [options]\n"
-         "  --grade nav|mems            a priori sigmas and noise densities (nav)\n"
-         "  --profile P                 self-heating|chamber|constant|single-exp|ramp\n"
-         "  --ramp-rate C/s             ramp profile rate (0.005)\n"
-         "  --temp-csv FILE             user profile: lines time,T_ax,T_ay,T_az,T_gx,T_gy,T_gz\n"
-         "                              (s, C; PCHIP between rows, held outside)\n"
-         "  --plan three-cycles|multi-axis\n"
-         "  --rate DEG/S                rotation rate (10)\n"
-         "  --t-initial S --t-pause S --t-rotate S --t-remount S   three-cycles durations\n"
-         "  --t-rotate-multi S --t-pause-multi S --t-reorient S --blocks N   multi-axis\n"
-         "  --fast-axis-change 0|1      multi-axis: 1 = short rotations, N blocks (default);\n"
-         "                              0 = one block of long rotations, same total length\n"
-         "  --duration S                stop at S seconds (default: end of plan)\n"
-         "  --sample-rate HZ            IMU rate (100)\n"
-         "  --every S                   record interval (10)\n"
-         "  --temp-noise C              temperature sensor noise (default 0; constant profile 0.005)\n"
-         "  --csv FILE                  time series: t, T[6], dT/dt[6], table rates, sigmas\n"
+    puts("usage: covan [options]");
+    covan_opts_usage(stdout);
+    puts("  --csv FILE                  time series: t, T[6], dT/dt[6], table rates, sigmas\n"
+         "  --write-sigmas FILE         final sigmas, one \"name sigma\" line per parameter\n"
+         "                              (engineering units; a target for covan_opt)\n"
          "  --md                        final table as Markdown\n"
          "  --print-plan                list the plan's segments (operator / generator form)\n"
          "  --quiet                     no table (speed line only)");
-}
-
-static double num(const char *s)
-{
-    char *e;
-    double v = strtod(s, &e);
-    if (e == s || *e != '\0') {
-        fprintf(stderr, "covan: bad number '%s'\n", s);
-        exit(2);
-    }
-    return v;
 }
 
 int main(int argc, char **argv)
@@ -47,7 +24,8 @@ int main(int argc, char **argv)
     covan_opts_t o;
     covan_out_t out;
     const char *csv = NULL;
-    int md = 0, quiet = 0, print_plan = 0, i, k;
+    const char *sig_file = NULL;
+    int md = 0, quiet = 0, print_plan = 0, i, k, rc;
     covan_opts_default(&o);
     for (i = 1; i < argc; i++) {
         const char *a = argv[i];
@@ -62,60 +40,12 @@ int main(int argc, char **argv)
             quiet = 1;
         } else if (strcmp(a, "--print-plan") == 0) {
             print_plan = 1;
-        } else if (ARG("--grade")) {
-            if (strcmp(v, "nav") == 0) {
-                o.grade = SC_GRADE_NAV;
-            } else if (strcmp(v, "mems") == 0) {
-                o.grade = SC_GRADE_MEMS;
-            } else {
-                fprintf(stderr, "covan: unknown grade %s\n", v);
+        } else if ((rc = covan_parse_opt(&o, argc, argv, &i)) != 0) {
+            if (rc < 0) {
                 return 2;
             }
-        } else if (ARG("--profile")) {
-            if (covan_parse_profile(v, &o.profile) != 0) {
-                fprintf(stderr, "covan: unknown profile %s\n", v);
-                return 2;
-            }
-        } else if (ARG("--plan")) {
-            if (covan_parse_plan(v, &o.plan) != 0) {
-                fprintf(stderr, "covan: unknown plan %s\n", v);
-                return 2;
-            }
-        } else if (ARG("--temp-csv")) {
-            if (covan_read_table(v, &o) != 0) {
-                fprintf(stderr, "covan: cannot read temperature table %s\n", v);
-                return 2;
-            }
-        } else if (ARG("--ramp-rate")) {
-            o.ramp_rate = num(v);
-        } else if (ARG("--rate")) {
-            o.po.rate = num(v) * SC_SIM_DEG;
-        } else if (ARG("--t-initial")) {
-            o.po.t_initial = num(v);
-        } else if (ARG("--t-pause")) {
-            o.po.t_pause = num(v);
-        } else if (ARG("--t-rotate")) {
-            o.po.t_rotate = num(v);
-        } else if (ARG("--t-remount")) {
-            o.po.t_remount = num(v);
-        } else if (ARG("--t-rotate-multi")) {
-            o.po.t_rotate_multi = num(v);
-        } else if (ARG("--t-pause-multi")) {
-            o.po.t_pause_multi = num(v);
-        } else if (ARG("--t-reorient")) {
-            o.po.t_reorient = num(v);
-        } else if (ARG("--blocks")) {
-            o.po.n_blocks = (int)num(v);
-        } else if (ARG("--fast-axis-change")) {
-            o.fast_axis_change = (int)num(v);
-        } else if (ARG("--duration")) {
-            o.duration = num(v);
-        } else if (ARG("--sample-rate")) {
-            o.sample_rate = num(v);
-        } else if (ARG("--temp-noise")) {
-            o.temp_noise = num(v);
-        } else if (ARG("--every")) {
-            o.every_s = num(v);
+        } else if (ARG("--write-sigmas")) {
+            sig_file = v;
         } else if (ARG("--csv")) {
             csv = v;
         } else {
@@ -124,36 +54,17 @@ int main(int argc, char **argv)
         }
 #undef ARG
     }
-    if (print_plan) {
+    if (print_plan && covan_print_plan(stdout, &o) != 0) {
         /* the plan in a form an operator (and sc_gen's segment list) can follow */
-        static sc_sim_config_t s;
-        sc_config_t c;
-        static const char *mn[] = {"+x", "+y", "+z", "-x", "-y", "-z"};
-        double t0 = 0.0;
-        if (covan_configure(&o, &s, &c) != 0) {
-            fprintf(stderr, "covan: invalid plan\n");
-            return 1;
-        }
-        printf("plan: %d segments, %.0f s; initial mounting: instrument x along table axis 0\n",
-               s.n_segs, sc_sim_plan_duration(&s));
-        for (i = 0; i < s.n_segs; i++) {
-            const sc_sim_segment_t *g = &s.seg[i];
-            printf("%3d  t=%7.0f s  %-8s %6.0f s", i + 1, t0, sc_sim_phase_name(g->type),
-                   g->duration);
-            if (g->type == SC_SIM_SEG_ROTATE) {
-                printf("  axis %d at %+.1f deg/s", g->axis, g->rate / SC_SIM_DEG);
-            } else if (g->type == SC_SIM_SEG_MOVE) {
-                printf("  axis %d by %+.1f deg", g->axis, g->angle / SC_SIM_DEG);
-            } else if (g->type == SC_SIM_SEG_REMOUNT || g->type == SC_SIM_SEG_GAP) {
-                printf("  re-mount: instrument %s along table axis 0",
-                       (unsigned)g->mount < 6u ? mn[g->mount] : "?");
-            }
-            printf("\n");
-            t0 += g->duration;
-        }
+        fprintf(stderr, "covan: invalid plan\n");
+        return 1;
     }
     if (covan_run(&o, &out, NULL, NULL) != 0) {
         fprintf(stderr, "covan: run failed (invalid plan or configuration)\n");
+        return 1;
+    }
+    if (sig_file != NULL && covan_write_sigmas(sig_file, &out) != 0) {
+        perror(sig_file);
         return 1;
     }
     if (csv != NULL) {

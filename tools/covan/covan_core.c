@@ -14,6 +14,8 @@ void covan_opts_default(covan_opts_t *o)
     o->plan = COVAN_PLAN_THREE_CYCLES;
     sc_sim_plan_opts_default(&o->po);
     o->fast_axis_change = -1;
+    o->table_axes = 1;
+    o->n_cycles = 0;
     o->duration = 0.0;
     o->ramp_rate = 0.005;
     o->sample_rate = 100.0;
@@ -95,10 +97,332 @@ int covan_parse_plan(const char *s, covan_plan_t *p)
         *p = COVAN_PLAN_THREE_CYCLES;
     } else if (strcmp(s, "multi-axis") == 0) {
         *p = COVAN_PLAN_MULTI_AXIS;
+    } else if (strcmp(s, "custom") == 0) {
+        *p = COVAN_PLAN_CUSTOM;
     } else {
         return -1;
     }
     return 0;
+}
+
+/* The custom plan of o into s (see covan_core.h). Two-axis table: the unit
+ * is mounted with x along table axis 0; a move of -120 deg about axis 1
+ * (the diagonal of the x mounting) takes x -> y -> z -> x along axis 0, as
+ * in the multi-axis plan, +120 deg the other way round. */
+static int build_custom(sc_sim_config_t *s, const covan_opts_t *o)
+{
+    const sc_sim_plan_opts_t *po = &o->po;
+    static const int mounts[3] = {SC_SIM_MOUNT_X, SC_SIM_MOUNT_Y, SC_SIM_MOUNT_Z};
+    sc_status_t st = SC_OK;
+    int i, cur, n_remount = 0;
+    if (o->n_cycles < 1 || o->n_cycles > COVAN_MAX_CYCLES
+        || (o->table_axes != 1 && o->table_axes != 2) || !(po->t_initial > 0.0)) {
+        return -1;
+    }
+    sc_sim_plan_clear(s);
+    s->naxes = o->table_axes;
+    s->accel_time = po->accel_time;
+    cur = o->table_axes == 1 ? o->cyc[0].axis : 0;
+    s->initial_mount = mounts[cur];
+    st |= sc_sim_plan_static(s, po->t_initial);
+    for (i = 0; i < o->n_cycles; i++) {
+        const covan_cycle_t *c = &o->cyc[i];
+        if (c->axis < 0 || c->axis > 2 || !(c->t_rotate >= 2.0 * po->accel_time + 1.0)
+            || !(c->t_pause > 0.0) || c->t_wait < 0.0) {
+            return -1;
+        }
+        if (c->axis != cur) {
+            if (o->table_axes == 1) {
+                if (++n_remount > SC_SIM_MAX_REMOUNTS) {
+                    return -1;
+                }
+                st |= sc_sim_plan_remount(s, mounts[c->axis], po->t_remount, po->remount_gap);
+            } else {
+                const double step = c->axis == (cur + 1) % 3 ? -1.0 : 1.0;
+                st |= sc_sim_plan_move(s, 1, step * 2.0 * 3.14159265358979323846 / 3.0,
+                                       po->t_reorient);
+            }
+            cur = c->axis;
+        }
+        st |= sc_sim_plan_static(s, c->t_wait + c->t_pause);
+        st |= sc_sim_plan_rotate(s, 0, po->rate, c->t_rotate);
+        st |= sc_sim_plan_static(s, c->t_pause);
+        st |= sc_sim_plan_rotate(s, 0, -po->rate, c->t_rotate);
+        st |= sc_sim_plan_static(s, c->t_pause);
+    }
+    return st == SC_OK ? 0 : -1;
+}
+
+int covan_parse_cycles(const char *str, covan_opts_t *o)
+{
+    const char *p = str;
+    int n = 0;
+    while (*p != '\0') {
+        covan_cycle_t c;
+        char *e;
+        if (n >= COVAN_MAX_CYCLES) {
+            return -1;
+        }
+        if (*p == 'x' || *p == 'X') {
+            c.axis = 0;
+        } else if (*p == 'y' || *p == 'Y') {
+            c.axis = 1;
+        } else if (*p == 'z' || *p == 'Z') {
+            c.axis = 2;
+        } else {
+            return -1;
+        }
+        p++;
+        if (*p != ':') {
+            return -1;
+        }
+        c.t_rotate = strtod(p + 1, &e);
+        if (e == p + 1) {
+            return -1;
+        }
+        p = e;
+        c.t_pause = o->po.t_pause;
+        c.t_wait = 0.0;
+        if (*p == ':') {
+            c.t_pause = strtod(p + 1, &e);
+            if (e == p + 1) {
+                return -1;
+            }
+            p = e;
+            if (*p == ':') {
+                c.t_wait = strtod(p + 1, &e);
+                if (e == p + 1) {
+                    return -1;
+                }
+                p = e;
+            }
+        }
+        o->cyc[n++] = c;
+        if (*p == ',') {
+            p++;
+        } else if (*p != '\0') {
+            return -1;
+        }
+    }
+    if (n == 0) {
+        return -1;
+    }
+    o->n_cycles = n;
+    o->plan = COVAN_PLAN_CUSTOM;
+    return 0;
+}
+
+void covan_format_cycles(const covan_opts_t *o, char *buf, size_t n)
+{
+    size_t k = 0;
+    int i;
+    buf[0] = '\0';
+    for (i = 0; i < o->n_cycles && k < n; i++) {
+        const covan_cycle_t *c = &o->cyc[i];
+        int w;
+        if (c->t_wait > 0.0) {
+            w = snprintf(buf + k, n - k, "%s%c:%g:%g:%g", i ? "," : "", "xyz"[c->axis],
+                         c->t_rotate, c->t_pause, c->t_wait);
+        } else {
+            w = snprintf(buf + k, n - k, "%s%c:%g:%g", i ? "," : "", "xyz"[c->axis],
+                         c->t_rotate, c->t_pause);
+        }
+        if (w < 0) {
+            return;
+        }
+        k += (size_t)w;
+    }
+}
+
+void covan_format_plan_args(const covan_opts_t *o, char *buf, size_t n)
+{
+    const sc_sim_plan_opts_t *p = &o->po;
+    if (o->plan == COVAN_PLAN_CUSTOM) {
+        char cyc[1024];
+        covan_format_cycles(o, cyc, sizeof cyc);
+        if (o->table_axes == 1) {
+            snprintf(buf, n, "--plan custom --table one-axis --rate %g --t-initial %g --t-remount %g --cycles %s",
+                     p->rate / SC_SIM_DEG, p->t_initial, p->t_remount, cyc);
+        } else {
+            snprintf(buf, n, "--plan custom --table two-axis --rate %g --t-initial %g --t-reorient %g --cycles %s",
+                     p->rate / SC_SIM_DEG, p->t_initial, p->t_reorient, cyc);
+        }
+    } else if (o->plan == COVAN_PLAN_THREE_CYCLES) {
+        snprintf(buf, n, "--plan three-cycles --rate %g --t-initial %g --t-pause %g --t-rotate %g --t-remount %g",
+                 p->rate / SC_SIM_DEG, p->t_initial, p->t_pause, p->t_rotate, p->t_remount);
+    } else {
+        snprintf(buf, n, "--plan multi-axis --rate %g --t-initial %g --t-pause-multi %g --t-rotate-multi %g --t-reorient %g --blocks %d%s",
+                 p->rate / SC_SIM_DEG, p->t_initial, p->t_pause_multi, p->t_rotate_multi,
+                 p->t_reorient, p->n_blocks,
+                 o->fast_axis_change == 0 ? " --fast-axis-change 0" : "");
+    }
+}
+
+int covan_write_sigmas(const char *path, const covan_out_t *out)
+{
+    FILE *f = fopen(path, "w");
+    int k;
+    if (f == NULL) {
+        return -1;
+    }
+    fprintf(f, "# final sigmas, engineering units (covan --write-sigmas)\n");
+    for (k = 0; k < SC_N_PARAMS; k++) {
+        fprintf(f, "%s %.9g\n", sc_state_info(SC_N_NAV + k)->name, out->sigma[k]);
+    }
+    return fclose(f) == 0 ? 0 : -1;
+}
+
+int covan_read_sigmas(const char *path, double s[SC_N_PARAMS])
+{
+    FILE *f = fopen(path, "r");
+    char line[256], name[128];
+    int k, n = 0;
+    double v;
+    if (f == NULL) {
+        return -1;
+    }
+    for (k = 0; k < SC_N_PARAMS; k++) {
+        s[k] = -1.0;
+    }
+    while (fgets(line, sizeof line, f) != NULL) {
+        if (line[0] == '#' || sscanf(line, "%127s %lf", name, &v) != 2) {
+            continue;
+        }
+        k = sc_state_index(name) - SC_N_NAV;
+        if (k < 0 || k >= SC_N_PARAMS || !(v > 0.0)) {
+            fclose(f);
+            return -1;
+        }
+        s[k] = v;
+        n++;
+    }
+    fclose(f);
+    return n > 0 ? 0 : -1;
+}
+
+static double opt_num(const char *s, int *bad)
+{
+    char *e;
+    double v = strtod(s, &e);
+    if (e == s || *e != '\0') {
+        fprintf(stderr, "covan: bad number '%s'\n", s);
+        *bad = 1;
+    }
+    return v;
+}
+
+void covan_opts_usage(FILE *f)
+{
+    fputs("  --grade nav|mems            a priori sigmas and noise densities (nav)\n"
+          "  --profile P                 self-heating|chamber|constant|single-exp|ramp\n"
+          "  --ramp-rate C/s             ramp profile rate (0.005)\n"
+          "  --temp-csv FILE             user profile: lines time,T_ax,T_ay,T_az,T_gx,T_gy,T_gz\n"
+          "                              (s, C; PCHIP between rows, held outside)\n"
+          "  --plan three-cycles|multi-axis|custom\n"
+          "  --rate DEG/S                rotation rate (10)\n"
+          "  --t-initial S --t-pause S --t-rotate S --t-remount S   three-cycles durations\n"
+          "  --t-rotate-multi S --t-pause-multi S --t-reorient S --blocks N   multi-axis\n"
+          "  --fast-axis-change 0|1      multi-axis: 1 = short rotations, N blocks (default);\n"
+          "                              0 = one block of long rotations, same total length\n"
+          "  --cycles A:R[:P[:W]],...    custom plan (implies --plan custom): cycles in this\n"
+          "                              order, axis A = x|y|z along the table axis (repeats\n"
+          "                              allowed), rotations of R s each way, pauses P s\n"
+          "                              (default --t-pause), an extra wait W s before the cycle\n"
+          "  --table one-axis|two-axis   custom plan: axis changes by re-mount (--t-remount)\n"
+          "                              or by the second table axis (--t-reorient)\n"
+          "  --duration S                stop at S seconds (default: end of plan)\n"
+          "  --sample-rate HZ            IMU rate (100)\n"
+          "  --every S                   record interval (10)\n"
+          "  --temp-noise C              temperature sensor noise (default 0; constant profile 0.005)\n",
+          f);
+}
+
+int covan_parse_opt(covan_opts_t *o, int argc, char **argv, int *i)
+{
+    const char *a = argv[*i];
+    const char *v = *i + 1 < argc ? argv[*i + 1] : NULL;
+    int bad = 0;
+    if (v == NULL || strncmp(a, "--", 2) != 0) {
+        return 0;
+    }
+#define IS(name) (strcmp(a, name) == 0)
+    if (IS("--grade")) {
+        if (strcmp(v, "nav") == 0) {
+            o->grade = SC_GRADE_NAV;
+        } else if (strcmp(v, "mems") == 0) {
+            o->grade = SC_GRADE_MEMS;
+        } else {
+            fprintf(stderr, "covan: unknown grade %s\n", v);
+            return -1;
+        }
+    } else if (IS("--profile")) {
+        if (covan_parse_profile(v, &o->profile) != 0) {
+            fprintf(stderr, "covan: unknown profile %s\n", v);
+            return -1;
+        }
+    } else if (IS("--plan")) {
+        if (covan_parse_plan(v, &o->plan) != 0) {
+            fprintf(stderr, "covan: unknown plan %s\n", v);
+            return -1;
+        }
+    } else if (IS("--table")) {
+        if (strcmp(v, "one-axis") == 0) {
+            o->table_axes = 1;
+        } else if (strcmp(v, "two-axis") == 0) {
+            o->table_axes = 2;
+        } else {
+            fprintf(stderr, "covan: --table one-axis|two-axis, not %s\n", v);
+            return -1;
+        }
+    } else if (IS("--cycles")) {
+        if (covan_parse_cycles(v, o) != 0) {
+            fprintf(stderr, "covan: bad --cycles '%s' (A:R[:P[:W]],... with A = x|y|z)\n", v);
+            return -1;
+        }
+    } else if (IS("--temp-csv")) {
+        if (covan_read_table(v, o) != 0) {
+            fprintf(stderr, "covan: cannot read temperature table %s\n", v);
+            return -1;
+        }
+    } else if (IS("--ramp-rate")) {
+        o->ramp_rate = opt_num(v, &bad);
+    } else if (IS("--rate")) {
+        o->po.rate = opt_num(v, &bad) * SC_SIM_DEG;
+    } else if (IS("--t-initial")) {
+        o->po.t_initial = opt_num(v, &bad);
+    } else if (IS("--t-pause")) {
+        o->po.t_pause = opt_num(v, &bad);
+    } else if (IS("--t-rotate")) {
+        o->po.t_rotate = opt_num(v, &bad);
+    } else if (IS("--t-remount")) {
+        o->po.t_remount = opt_num(v, &bad);
+    } else if (IS("--t-rotate-multi")) {
+        o->po.t_rotate_multi = opt_num(v, &bad);
+    } else if (IS("--t-pause-multi")) {
+        o->po.t_pause_multi = opt_num(v, &bad);
+    } else if (IS("--t-reorient")) {
+        o->po.t_reorient = opt_num(v, &bad);
+    } else if (IS("--blocks")) {
+        o->po.n_blocks = (int)opt_num(v, &bad);
+    } else if (IS("--fast-axis-change")) {
+        o->fast_axis_change = (int)opt_num(v, &bad);
+    } else if (IS("--duration")) {
+        o->duration = opt_num(v, &bad);
+    } else if (IS("--sample-rate")) {
+        o->sample_rate = opt_num(v, &bad);
+    } else if (IS("--temp-noise")) {
+        o->temp_noise = opt_num(v, &bad);
+    } else if (IS("--every")) {
+        o->every_s = opt_num(v, &bad);
+    } else {
+        return 0;
+    }
+#undef IS
+    if (bad) {
+        return -1;
+    }
+    *i += 1;
+    return 1;
 }
 
 int covan_configure(const covan_opts_t *o, sc_sim_config_t *s, sc_config_t *c)
@@ -141,7 +465,11 @@ int covan_configure(const covan_opts_t *o, sc_sim_config_t *s, sc_config_t *c)
             s->temp_noise = tn;
         }
     }
-    if (o->plan == COVAN_PLAN_THREE_CYCLES) {
+    if (o->plan == COVAN_PLAN_CUSTOM) {
+        if (build_custom(s, o) != 0) {
+            return -1;
+        }
+    } else if (o->plan == COVAN_PLAN_THREE_CYCLES) {
         if (sc_sim_plan_three_cycles(s, &po) != SC_OK) {
             return -1;
         }

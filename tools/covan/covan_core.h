@@ -11,16 +11,37 @@
 
 #include "sc_calib.h"
 #include "sc_sim.h"
+#include <stdio.h>
 
 typedef enum { COVAN_PROF_SELF_HEATING = 0, COVAN_PROF_CHAMBER, COVAN_PROF_CONSTANT,
                COVAN_PROF_SINGLE_EXP, COVAN_PROF_RAMP, COVAN_PROF_TABLE } covan_profile_t;
-typedef enum { COVAN_PLAN_THREE_CYCLES = 0, COVAN_PLAN_MULTI_AXIS } covan_plan_t;
+typedef enum { COVAN_PLAN_THREE_CYCLES = 0, COVAN_PLAN_MULTI_AXIS, COVAN_PLAN_CUSTOM } covan_plan_t;
+
+/* A custom plan (COVAN_PLAN_CUSTOM, --plan custom --cycles ...): the initial
+ * static period po.t_initial, then cycles in any order (an axis may repeat).
+ * Cycle i: if its axis differs from the one along table axis 0, an axis
+ * change (one-axis table: a manual re-mount of po.t_remount, as in the
+ * three-cycles plan; two-axis table: a move of the unit by +-120 deg about
+ * table axis 1 in po.t_reorient, as in the multi-axis plan); then a static
+ * wait of t_wait + t_pause, rotation + for t_rotate, pause t_pause,
+ * rotation - for t_rotate, pause t_pause. The three-cycles plan is exactly
+ * "one-axis x:300:20,y:300:20,z:300:20". */
+#define COVAN_MAX_CYCLES 16
+typedef struct {
+    int axis;           /* instrument axis along table axis 0: 0 x, 1 y, 2 z */
+    double t_rotate;    /* each rotation (one direction, with ramps), s */
+    double t_pause;     /* static pauses inside the cycle, s */
+    double t_wait;      /* extra static before the cycle (after the axis change), s */
+} covan_cycle_t;
 
 typedef struct {
     sc_grade_t grade;
     covan_profile_t profile;
     covan_plan_t plan;
     sc_sim_plan_opts_t po;      /* plan builder options (rate, durations, ...) */
+    int table_axes;             /* custom plan: 1 one-axis table (re-mounts), 2 two-axis */
+    int n_cycles;               /* custom plan */
+    covan_cycle_t cyc[COVAN_MAX_CYCLES];
     int fast_axis_change;       /* multi-axis: -1 default, 1 fast (short rotations,
                                    n_blocks), 0 slow (1 block, long rotations, same length) */
     double duration;            /* > 0: stop at this time, s */
@@ -71,6 +92,24 @@ int covan_configure(const covan_opts_t *o, sc_sim_config_t *s, sc_config_t *c);
 int covan_run(const covan_opts_t *o, covan_out_t *out, covan_hook_t hook, void *user);
 void covan_out_free(covan_out_t *out);
 
+/* Command-line option argv[*i] (and its value) into o: 1 consumed (*i
+ * advanced past the value), 0 not a plan/profile option, -1 bad value
+ * (message on stderr). The options are those of `covan --help`. */
+int covan_parse_opt(covan_opts_t *o, int argc, char **argv, int *i);
+/* The usage lines of the options covan_parse_opt knows. */
+void covan_opts_usage(FILE *f);
+/* "x:300:20,y:300:20:60,..." (axis:t_rotate[:t_pause[:t_wait]]) into o's
+ * custom cycles; a missing t_pause is po.t_pause (20), t_wait 0. 0 on success. */
+int covan_parse_cycles(const char *s, covan_opts_t *o);
+/* o's custom cycles in that form (buffer of n bytes). */
+void covan_format_cycles(const covan_opts_t *o, char *buf, size_t n);
+/* Options that reproduce o's plan on the covan command line (buffer of n
+ * bytes), e.g. "--plan custom --table two-axis --t-initial 120 ... --cycles ...". */
+void covan_format_plan_args(const covan_opts_t *o, char *buf, size_t n);
+/* Final sigmas as "name sigma" lines (engineering units); read back into
+ * s[SC_N_PARAMS] (parameters not in the file: -1). 0 on success. */
+int covan_write_sigmas(const char *path, const covan_out_t *out);
+int covan_read_sigmas(const char *path, double s[SC_N_PARAMS]);
 int covan_parse_profile(const char *s, covan_profile_t *p);
 int covan_parse_plan(const char *s, covan_plan_t *p);
 /* Reads a CSV of "time,T_ax,T_ay,T_az,T_gx,T_gy,T_gz" (a header line and

@@ -19,6 +19,11 @@ speed() { sed -n 's/.*: \([0-9.]*\) simulated h per s/\1/p' "$OUT/$1.md"; }
 plan_s() { sed -n 's/.*(plan \([0-9.]*\) s).*/\1/p' "$OUT/$1.md"; }
 nok() { sed -n 's/^temperature coefficients >= 10x: \([0-9]*\) of.*/\1/p' "$OUT/$1.md"; }
 worst() { sed -n 's/.*worst temperature coefficient: \(.*\)$/\1/p' "$OUT/$1.md"; }
+# limiting parameter over all 36, its ratio and its most correlated partner:
+# "name ratio partner corr" (the "why")
+why() { local l r; l=$(sed -n 's/.*limiting parameter: \([^ ]*\) (ratio \([0-9.]*\)).*/\1/p' "$OUT/$1.md")
+        r=$(sed -n 's/.*limiting parameter: \([^ ]*\) (ratio \([0-9.]*\)).*/\2/p' "$OUT/$1.md")
+        echo "$l $r $(grep "^| $l |" "$OUT/$1.md" | awk -F'|' '{s = $8; gsub(/^ +| +$/, "", s); print s}')"; }
 # final sigma of parameter $2 in run $1 (last CSV row)
 final() { local c; c=$(col "$OUT/$1.csv" "$2"); tail -1 "$OUT/$1.csv" | cut -d, -f"$c"; }
 TC="acc.bias_tc.x acc.bias_tc.y acc.bias_tc.z acc.scale_tc.x acc.scale_tc.y acc.scale_tc.z gyro.bias_tc.x gyro.bias_tc.y gyro.bias_tc.z gyro.scale_tc.x gyro.scale_tc.y gyro.scale_tc.z gyro.bias_tdot.x gyro.bias_tdot.y gyro.bias_tdot.z"
@@ -47,7 +52,7 @@ reach() { # ref run, test run -> lines "name t" (t = -1: never)
 reach sh3 ch3 > "$OUT/reach_ch3.txt"
 # (b) the shortest chamber three-cycles plan (rotation length scanned) whose
 # final sigmas all meet the self-heating plan's final sigmas
-: > "$OUT/scan_ch.txt"
+: > "$OUT/scan_ch.txt"; : > "$OUT/scan_ch_why.txt"
 for tr in 30 45 60 90 120 150 180 240 300; do
     n=scan_ch_$tr
     "$COVAN" --plan three-cycles --profile chamber --t-rotate $tr --every 60 --csv "$OUT/$n.csv" --md > "$OUT/$n.md"
@@ -59,6 +64,7 @@ for tr in 30 45 60 90 120 150 180 240 300; do
         fi
     done
     echo "$tr $(plan_s $n) $ok $okg${fails:+ }${fails# }" >> "$OUT/scan_ch.txt"
+    echo "$tr $(why $n)" >> "$OUT/scan_ch_why.txt"
 done
 
 # ---- optimiser: shortest plan of each family meeting ">= 10x for every
@@ -69,13 +75,13 @@ for prof in self-heating chamber; do
     for tr in 60 120 180 300 450 600 900; do
         n=opt3_${prof}_$tr
         "$COVAN" --plan three-cycles --profile $prof --t-rotate $tr --every 600 --md > "$OUT/$n.md"
-        echo "$prof three-cycles t_rotate=$tr $(plan_s $n) $(nok $n) $(worst $n)" >> "$OUT/opt.txt"
+        echo "$prof three-cycles t_rotate=$tr $(plan_s $n) $(nok $n) $(worst $n) $(why $n)" >> "$OUT/opt.txt"
     done
     for trm in 30 60 120; do
         for nb in 2 4 6 8; do
             n=optm_${prof}_${trm}_$nb
             "$COVAN" --plan multi-axis --profile $prof --t-rotate-multi $trm --blocks $nb --every 600 --md > "$OUT/$n.md"
-            echo "$prof multi-axis t_rotate_multi=$trm,blocks=$nb $(plan_s $n) $(nok $n) $(worst $n)" >> "$OUT/opt.txt"
+            echo "$prof multi-axis t_rotate_multi=$trm,blocks=$nb $(plan_s $n) $(nok $n) $(worst $n) $(why $n)" >> "$OUT/opt.txt"
         done
     done
 done
@@ -89,8 +95,23 @@ if [ -x "$REPORT" ]; then
     echo "paper: Monte Carlo ($NMC seeds per regime)" >&2
     rm -f "$OUT"/mc_*.txt
     for prof in self-heating chamber; do
-        seq 1 "$NMC" | xargs -P 2 -I{} sh -c "$REPORT nav noisy {} $prof > $OUT/mc_${prof}_{}.txt"
+        seq 1 "$NMC" | nice xargs -P "${JOBS:-2}" -I{} sh -c "$REPORT nav noisy {} $prof > $OUT/mc_${prof}_{}.txt"
     done
+fi
+
+# ---- Monte Carlo through the real chain (sc_gen -> host_sim) and the plan
+# optimiser: make montecarlo / make planopt write build/paper/mc_host_*.md
+# and planopt_*.txt; with SC_GEN, HOST_SIM, COVAN_MC (COVAN_OPT) set (make
+# paper sets them) they are rerun here when MC_RUNS > 0 (PLANOPT=1), else
+# the results already in build/paper are used (their first lines say how
+# they were made).
+if [ "${MC_RUNS:-0}" -gt 0 ] && [ -x "${SC_GEN:-}" ] && [ -x "${HOST_SIM:-}" ] && [ -x "${COVAN_MC:-}" ]; then
+    echo "paper: Monte Carlo through sc_gen -> host_sim ($MC_RUNS seeds per regime)" >&2
+    bash tools/covan/montecarlo.sh "$SC_GEN" "$HOST_SIM" "$COVAN_MC" "$OUT" "$MC_RUNS" self-heating chamber
+fi
+if [ "${PLANOPT:-0}" = 1 ] && [ -x "${COVAN_OPT:-}" ]; then
+    echo "paper: plan optimiser" >&2
+    bash tools/covan/planopt.sh "$COVAN" "$COVAN_OPT" "$OUT"
 fi
 
 # ---- figures ------------------------------------------------------------
