@@ -4,7 +4,8 @@
  *    the paper's three-cycles plan (same segments, same sigmas);
  *  - every cycle of a custom plan rotates about the instrument axis it
  *    names, on both tables (truth rates of the simulator), repeats included;
- *  - the sc_gen options printed for the generator's families give the
+ *  - the sc_gen options printed for the generator's families and for free
+ *    plans (--plan custom --cycles) give the
  *    generator's plan builder (tools/generator/gen_plan.c) the same segments
  *    as covan's plan;
  *  - a plan found by the optimiser, printed as covan options and parsed back,
@@ -111,7 +112,16 @@ static void gen_from_args(const char *args, gen_plan_t *p)
         val = strtok(NULL, " ");
         assert_non_null(val);
         if (strcmp(tok, "--plan") == 0) {
-            p->kind = strcmp(val, "multi-axis") == 0 ? GEN_PLAN_MULTI_AXIS : GEN_PLAN_THREE_CYCLES;
+            p->kind = strcmp(val, "multi-axis") == 0 ? GEN_PLAN_MULTI_AXIS
+                      : strcmp(val, "custom") == 0   ? GEN_PLAN_CUSTOM
+                                                     : GEN_PLAN_THREE_CYCLES;
+        } else if (strcmp(tok, "--table") == 0) {
+            p->table_axes = strcmp(val, "two-axis") == 0 ? 2 : 1;
+        } else if (strcmp(tok, "--cycles") == 0) {
+            p->n_cycles = sc_sim_parse_cycles(val, 20.0, p->cyc, SC_SIM_MAX_CYCLES);
+            assert_true(p->n_cycles > 0);
+        } else if (strcmp(tok, "--t-reorient") == 0) {
+            p->t_reorient = atof(val);
         } else if (strcmp(tok, "--rate") == 0) {
             p->rate_deg_s = atof(val);
         } else if (strcmp(tok, "--t-initial") == 0) {
@@ -166,8 +176,18 @@ static void test_sc_gen_args(void **state)
     o.po.t_pause_multi = 7.0;
     o.po.n_blocks = 3;
     check_gen(&o);
+    /* free plans: sc_gen takes covan's own options (--plan custom --cycles) */
     o.plan = COVAN_PLAN_CUSTOM;
-    assert_int_equal(covan_parse_cycles("x:30,y:30,z:30", &o), 0);
+    o.table_axes = 1;
+    assert_int_equal(covan_parse_cycles("x:30:5,y:30:10:60,z:40:5,x:30:5", &o), 0);
+    check_gen(&o);
+    o.table_axes = 2;
+    o.po.t_reorient = 7.0;
+    assert_int_equal(covan_parse_cycles("z:11:5,x:20:5,y:22:5,z:22:5", &o), 0);
+    check_gen(&o);
+    /* a multi-axis plan whose axis change is not sc_gen's 5 s has no flags */
+    o.plan = COVAN_PLAN_MULTI_AXIS;
+    o.po.t_reorient = 7.0;
     assert_int_equal(covan_sc_gen_args(&o, args, sizeof args), -1);
 }
 

@@ -105,106 +105,16 @@ int covan_parse_plan(const char *s, covan_plan_t *p)
     return 0;
 }
 
-/* The custom plan of o into s (see covan_core.h). Two-axis table: the unit
- * is mounted with x along table axis 0; a move of -120 deg about axis 1
- * (the diagonal of the x mounting) takes x -> y -> z -> x along axis 0, as
- * in the multi-axis plan, +120 deg the other way round. */
+/* The custom plan of o into s (see covan_core.h). */
 static int build_custom(sc_sim_config_t *s, const covan_opts_t *o)
 {
-    const sc_sim_plan_opts_t *po = &o->po;
-    static const int mounts[3] = {SC_SIM_MOUNT_X, SC_SIM_MOUNT_Y, SC_SIM_MOUNT_Z};
-    sc_status_t st = SC_OK;
-    int i, cur, n_remount = 0;
-    if (o->n_cycles < 1 || o->n_cycles > COVAN_MAX_CYCLES
-        || (o->table_axes != 1 && o->table_axes != 2) || !(po->t_initial > 0.0)) {
-        return -1;
-    }
-    sc_sim_plan_clear(s);
-    s->naxes = o->table_axes;
-    s->accel_time = po->accel_time;
-    cur = o->table_axes == 1 ? o->cyc[0].axis : 0;
-    s->initial_mount = mounts[cur];
-    st |= sc_sim_plan_static(s, po->t_initial);
-    for (i = 0; i < o->n_cycles; i++) {
-        const covan_cycle_t *c = &o->cyc[i];
-        if (c->axis < 0 || c->axis > 2 || !(c->t_rotate >= 2.0 * po->accel_time + 1.0)
-            || !(c->t_pause > 0.0) || c->t_wait < 0.0) {
-            return -1;
-        }
-        if (c->axis != cur) {
-            if (o->table_axes == 1) {
-                if (++n_remount > SC_SIM_MAX_REMOUNTS) {
-                    return -1;
-                }
-                st |= sc_sim_plan_remount(s, mounts[c->axis], po->t_remount, po->remount_gap);
-            } else {
-                const double step = c->axis == (cur + 1) % 3 ? -1.0 : 1.0;
-                st |= sc_sim_plan_move(s, 1, step * 2.0 * 3.14159265358979323846 / 3.0,
-                                       po->t_reorient);
-            }
-            cur = c->axis;
-        }
-        st |= sc_sim_plan_static(s, c->t_wait + c->t_pause);
-        st |= sc_sim_plan_rotate(s, 0, po->rate, c->t_rotate);
-        st |= sc_sim_plan_static(s, c->t_pause);
-        st |= sc_sim_plan_rotate(s, 0, -po->rate, c->t_rotate);
-        st |= sc_sim_plan_static(s, c->t_pause);
-    }
-    return st == SC_OK ? 0 : -1;
+    return sc_sim_plan_cycles(s, &o->po, o->table_axes, o->cyc, o->n_cycles) == SC_OK ? 0 : -1;
 }
 
 int covan_parse_cycles(const char *str, covan_opts_t *o)
 {
-    const char *p = str;
-    int n = 0;
-    while (*p != '\0') {
-        covan_cycle_t c;
-        char *e;
-        if (n >= COVAN_MAX_CYCLES) {
-            return -1;
-        }
-        if (*p == 'x' || *p == 'X') {
-            c.axis = 0;
-        } else if (*p == 'y' || *p == 'Y') {
-            c.axis = 1;
-        } else if (*p == 'z' || *p == 'Z') {
-            c.axis = 2;
-        } else {
-            return -1;
-        }
-        p++;
-        if (*p != ':') {
-            return -1;
-        }
-        c.t_rotate = strtod(p + 1, &e);
-        if (e == p + 1) {
-            return -1;
-        }
-        p = e;
-        c.t_pause = o->po.t_pause;
-        c.t_wait = 0.0;
-        if (*p == ':') {
-            c.t_pause = strtod(p + 1, &e);
-            if (e == p + 1) {
-                return -1;
-            }
-            p = e;
-            if (*p == ':') {
-                c.t_wait = strtod(p + 1, &e);
-                if (e == p + 1) {
-                    return -1;
-                }
-                p = e;
-            }
-        }
-        o->cyc[n++] = c;
-        if (*p == ',') {
-            p++;
-        } else if (*p != '\0') {
-            return -1;
-        }
-    }
-    if (n == 0) {
+    const int n = sc_sim_parse_cycles(str, o->po.t_pause, o->cyc, COVAN_MAX_CYCLES);
+    if (n < 1) {
         return -1;
     }
     o->n_cycles = n;

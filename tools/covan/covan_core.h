@@ -17,22 +17,11 @@ typedef enum { COVAN_PROF_SELF_HEATING = 0, COVAN_PROF_CHAMBER, COVAN_PROF_CONST
                COVAN_PROF_SINGLE_EXP, COVAN_PROF_RAMP, COVAN_PROF_TABLE } covan_profile_t;
 typedef enum { COVAN_PLAN_THREE_CYCLES = 0, COVAN_PLAN_MULTI_AXIS, COVAN_PLAN_CUSTOM } covan_plan_t;
 
-/* A custom plan (COVAN_PLAN_CUSTOM, --plan custom --cycles ...): the initial
- * static period po.t_initial, then cycles in any order (an axis may repeat).
- * Cycle i: if its axis differs from the one along table axis 0, an axis
- * change (one-axis table: a manual re-mount of po.t_remount, as in the
- * three-cycles plan; two-axis table: a move of the unit by +-120 deg about
- * table axis 1 in po.t_reorient, as in the multi-axis plan); then a static
- * wait of t_wait + t_pause, rotation + for t_rotate, pause t_pause,
- * rotation - for t_rotate, pause t_pause. The three-cycles plan is exactly
- * "one-axis x:300:20,y:300:20,z:300:20". */
-#define COVAN_MAX_CYCLES 16
-typedef struct {
-    int axis;           /* instrument axis along table axis 0: 0 x, 1 y, 2 z */
-    double t_rotate;    /* each rotation (one direction, with ramps), s */
-    double t_pause;     /* static pauses inside the cycle, s */
-    double t_wait;      /* extra static before the cycle (after the axis change), s */
-} covan_cycle_t;
+/* A custom plan (COVAN_PLAN_CUSTOM, --plan custom --cycles ...): the
+ * simulator's free plan, sc_sim_plan_cycles (tools/sim/sc_sim.h), which
+ * sc_gen --cycles builds too. */
+#define COVAN_MAX_CYCLES SC_SIM_MAX_CYCLES
+typedef sc_sim_cycle_t covan_cycle_t;
 
 typedef struct {
     sc_grade_t grade;

@@ -230,7 +230,7 @@ static void search_gen(const covan_opts_t *base, const covan_target_t *t,
             f.o.fast_axis_change = 1;
             f.o.po.n_blocks = b;
             f.o.po.t_pause_multi = pausesm[i];
-            f.o.po.t_reorient = 5.0; /* sc_gen has no flag for it */
+            f.o.po.t_reorient = 5.0; /* sc_gen's multi-axis plan has no flag for it */
             shortest(&f, T_ROT_MIN, s->t_rotate_max / b, t, &o, &e);
             logf_plan(s, "gen", &o, &e);
             keep(best, &o, &e);
@@ -535,8 +535,13 @@ int covan_sc_gen_args(const covan_opts_t *o, char *buf, size_t n)
                  p->n_blocks);
         return 0;
     }
-    snprintf(buf, n, "(none: sc_gen runs only the three-cycles and multi-axis plans, in the "
-                     "x, y, z order with one rotation length and one pause)");
+    if (o->plan == COVAN_PLAN_CUSTOM) {
+        /* sc_gen takes the free plan with covan's own options (both build
+         * it with sc_sim_plan_cycles) */
+        covan_format_plan_args(o, buf, n);
+        return 0;
+    }
+    snprintf(buf, n, "(none: a multi-axis plan with an axis change other than 5 s)");
     return -1;
 }
 

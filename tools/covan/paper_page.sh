@@ -474,7 +474,7 @@ mcf() { grep "^| $2 |" "$OUT/mc_host_$1.md" 2>/dev/null | awk -F'|' -v k="$3" '{
 mcs() { grep '^SUMMARY' "$OUT/mc_host_$1.md" 2>/dev/null | awk -v k="$2" '{for (i = 1; i < NF; i++) if ($i == k) print $(i + 1)}'; }
 if [ -s "$OUT/mc_host_self-heating.md" ] && [ -s "$OUT/mc_host_chamber.md" ]; then
 cat <<TXT
-Reading ($(mcs self-heating runs) runs per regime; the prose was written against the first 500-run result):
+Reading ($(mcs self-heating runs) runs per regime; the prose was written against the 200-run result of commit 5abf27b; the 500-run result of a54ac4a, before the MEMS changes of docs/MODEL-NOTES.md, is quoted where it differs):
 
 - **covan = the chain's filter.** host_sim's own final sigma equals covan's
   within $(awk -v a="$(mcs self-heating hs_sigma_dev)" -v b="$(mcs chamber hs_sigma_dev)" 'BEGIN {printf "%.1f", 100 * (a > b ? a : b)}') % for every parameter in both regimes (last column): the
@@ -483,33 +483,31 @@ Reading ($(mcs self-heating runs) runs per regime; the prose was written against
   options give the generator's plan builder covan's segments). So the
   covariance tool is consistent with the filter; what follows is the
   filter's own consistency.
-- **The filter is slightly optimistic overall.** The RMS of the 36 ratios is
-  $(mcs self-heating pooled) (self-heating) and $(mcs chamber pooled) (chamber). Inside the band:
+- **Overall the filter is consistent in the chamber and slightly optimistic
+  in self-heating.** The RMS of the 36 ratios is
+  $(mcs self-heating pooled) (self-heating) and $(mcs chamber pooled) (chamber); at a54ac4a, 500 runs:
+  1.043 and 1.016. Inside the band:
   $(mcs self-heating inside) and $(mcs chamber inside) of 36, where about 34 are expected (binomial
   P of that many outside, if independent: $(mcs self-heating p_outside) and $(mcs chamber p_outside)).
-- **acc.gamma.yy, acc.gamma.zz** are above the band in both regimes
-  ($(mcf self-heating acc.gamma.yy 5) / $(mcf self-heating acc.gamma.zz 5) self-heating, $(mcf chamber acc.gamma.yy 5) / $(mcf chamber acc.gamma.zz 5) chamber) *and* have a mean
-  error far outside its +-$(sed -n '2s/.*mean(error)\/sigma band +-\([0-9.]*\).*/\1/p' "$OUT/mc_host_chamber.md") band ($(mcf self-heating acc.gamma.yy 7) / $(mcf self-heating acc.gamma.zz 7) and
-  $(mcf chamber acc.gamma.yy 7) / $(mcf chamber acc.gamma.zz 7) sigma): the estimates of the two accelerometer scales
-  across the table axis in the x cycle are biased low, not just noisier
-  than the sigma says. acc.scale_tc.y/z, correlated with them, carry a mean
-  of $(mcf self-heating acc.scale_tc.y 7) / $(mcf self-heating acc.scale_tc.z 7) sigma in self-heating. These are the parameters the
-  in-process Monte Carlo flagged too (48 runs, ratios 1.2-1.4); a bias
-  independent of the transport and of the profile points at the model (the
-  |f| - g component and the terms the first-order rows neglect, see the
-  in-process reading above), not at covan.
-- **gyro.theta.yz** is *below* the band in both regimes ($(mcf self-heating gyro.theta.yz 5) / $(mcf chamber gyro.theta.yz 5)): there
-  the filter is pessimistic by about 8 %.
-- The self-heating-only excesses are the gyro bias family (gyro.bias,
-  gyro.bias_tc, gyro.bias_tdot x and y at 1.09-1.11) and gyro.theta.zz /
+- **acc.gamma.yy, acc.gamma.zz** are now inside the band
+  ($(mcf self-heating acc.gamma.yy 5) / $(mcf self-heating acc.gamma.zz 5) self-heating, $(mcf chamber acc.gamma.yy 5) / $(mcf chamber acc.gamma.zz 5) chamber; at a54ac4a 1.20 / 1.25 and
+  1.12 / 1.10): their excess was the regression of z on its own noise
+  through the scale columns, removed by building those columns on the
+  noise-free specific force. A mean error remains
+  ($(mcf self-heating acc.gamma.yy 7) / $(mcf self-heating acc.gamma.zz 7) and $(mcf chamber acc.gamma.yy 7) / $(mcf chamber acc.gamma.zz 7) sigma, band
+  +-$(sed -n '2s/.*mean(error)\/sigma band +-\([0-9.]*\).*/\1/p' "$OUT/mc_host_chamber.md")): the two accelerometer scales across the table axis in the
+  x cycle are still estimated slightly low (the first cycle's
+  second-order terms, docs/MODEL-NOTES.md "Open").
+- **Outside the band** (the OUTSIDE lines of the tables above): in
+  self-heating the gyro bias family of x and y (gyro.bias.y
+  $(mcf self-heating gyro.bias.y 5), gyro.bias_tc.y $(mcf self-heating gyro.bias_tc.y 5), gyro.bias_tdot.y $(mcf self-heating gyro.bias_tdot.y 5)) and gyro.theta.zz /
   gyro.scale_tc.z ($(mcf self-heating gyro.theta.zz 5) / $(mcf self-heating gyro.scale_tc.z 5)), the directions that profile separates
-  poorly (correlations -0.95..-1.00); in the chamber they are inside except
-  gyro.bias_tc.x ($(mcf chamber gyro.bias_tc.x 5)), with gyro.scale_tc.x ($(mcf chamber gyro.scale_tc.x 5)) the chamber's other
-  excess, both with zero mean. Candidate, as above: the lag of the
-  library's T and dT/dt estimates.
-- With 500 runs the band is +-6 %, against +-20 % for the 48 in-process runs:
-  the excesses of 7-12 % found here were invisible there, and the 1.3-1.4 of
-  acc.gamma.yy/zz there were on the high side of their own noise.
+  poorly (correlations -0.95..-1.00); candidate, as above: the lag of the
+  library's T and dT/dt estimates. In the chamber gyro.scale_tc.x
+  ($(mcf chamber gyro.scale_tc.x 5)) above, and acc.gamma.zy, acc.bias.y, gyro.theta.yz
+  ($(mcf chamber acc.gamma.zy 5), $(mcf chamber acc.bias.y 5), $(mcf chamber gyro.theta.yz 5)) just below (pessimistic).
+- With 200 runs the band is +-10 %, against +-20 % for the 48 in-process
+  runs; the 500-run band of a54ac4a was +-6 %.
 
 TXT
 fi
@@ -681,8 +679,15 @@ orders, one refined per table, --max-len 3 --top 1); sh_tc10 searched
 orders of 3 cycles and sc_gen's families only (nothing meets it). The
 reduced searches were for time: the machine is shared.
 
-The plans, as covan options and as sc_gen options (the generator cannot run
-a free plan: it has no cycle order, per-cycle durations or waits):
+The plans, as covan options and as sc_gen options. The optimiser's runs are
+those of commit a54ac4a (make planopt takes about 25 min on this machine
+and was not rerun after the MEMS changes; the "check" lines are). A free
+plan runs in the generator with the same options: `sc_gen --plan custom
+--table one-axis|two-axis --t-reorient S --cycles A:R[:P[:W]],...` builds it
+with the simulator's own free-plan builder, which covan uses too
+(sc_sim_plan_cycles). Measured: the 734 s chamber plan through sc_gen ->
+host_sim ends with gyro.bias_tdot.z at sigma0/sigma 10.00, as covan
+predicts, and every parameter within 2.7 sigma of its truth.
 
 TXT
 for n in chamber_tc10 chamber_all10 sh_tc10 sh_tcref; do

@@ -35,6 +35,11 @@ void gen_opts_usage(FILE *f)
         "  --units N          units on the table, unit_id 1..N (default 1, at most %d)\n"
         "  --profile P        self-heating|chamber|constant|single-exp|ramp\n"
         "  --plan P           three-cycles (one-axis table, manual re-mounts) | multi-axis\n"
+        "                     | custom (with --cycles)\n"
+        "  --cycles A:R[:P[:W]],...  custom plan: cycles in this order (A = x|y|z along the\n"
+        "                     table axis, R each rotation s, P pauses s (default --t-pause\n"
+        "                     or 20), W extra wait s); what covan and covan_opt print\n"
+        "  --table T          custom plan: one-axis (re-mounts) | two-axis (--t-reorient S)\n"
         "  --duration S       scale the plan to S seconds\n"
         "  --rate DEG_S       rotation rate (default 10 deg/s)\n"
         "  --t-initial S, --t-pause S, --t-rotate S, --t-remount S, --blocks N\n"
@@ -127,10 +132,30 @@ int gen_opts_parse(int argc, char **argv, gen_opts_t *o, char *err, size_t n)
                 o->plan.kind = GEN_PLAN_THREE_CYCLES;
             } else if (strcmp(v, "multi-axis") == 0) {
                 o->plan.kind = GEN_PLAN_MULTI_AXIS;
+            } else if (strcmp(v, "custom") == 0) {
+                o->plan.kind = GEN_PLAN_CUSTOM;
             } else {
-                snprintf(err, n, "--plan: three-cycles or multi-axis, not '%s'", v);
+                snprintf(err, n, "--plan: three-cycles, multi-axis or custom, not '%s'", v);
                 return -1;
             }
+        } else if (strcmp(a, "--table") == 0) {
+            if (strcmp(v, "one-axis") == 0) {
+                o->plan.table_axes = 1;
+            } else if (strcmp(v, "two-axis") == 0) {
+                o->plan.table_axes = 2;
+            } else {
+                snprintf(err, n, "--table: one-axis or two-axis, not '%s'", v);
+                return -1;
+            }
+        } else if (strcmp(a, "--cycles") == 0) {
+            o->plan.n_cycles = sc_sim_parse_cycles(v, o->plan.t_pause > 0.0 ? o->plan.t_pause : 20.0,
+                                                   o->plan.cyc, SC_SIM_MAX_CYCLES);
+            if (o->plan.n_cycles < 1) {
+                snprintf(err, n, "--cycles: A:R[:P[:W]],... with A = x|y|z, at most %d, not '%s'",
+                         SC_SIM_MAX_CYCLES, v);
+                return -1;
+            }
+            o->plan.kind = GEN_PLAN_CUSTOM;
         } else if (strcmp(a, "--seed") == 0 || strcmp(a, "--units") == 0 ||
                    strcmp(a, "--blocks") == 0 || strcmp(a, "--utime0") == 0) {
             if (integer(v, &ll) != 0) {
@@ -164,6 +189,8 @@ int gen_opts_parse(int argc, char **argv, gen_opts_t *o, char *err, size_t n)
             o->plan.t_rotate = d;
         } else if (strcmp(a, "--t-remount") == 0) {
             o->plan.t_remount = d;
+        } else if (strcmp(a, "--t-reorient") == 0) {
+            o->plan.t_reorient = d;
         } else if (strcmp(a, "--imu-rate") == 0) {
             o->imu_rate_hz = d;
         } else if (strcmp(a, "--drop") == 0) {

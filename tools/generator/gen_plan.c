@@ -12,6 +12,7 @@ void gen_plan_default(gen_plan_t *p)
     memset(p, 0, sizeof *p);
     p->kind = GEN_PLAN_THREE_CYCLES;
     p->rate_deg_s = 10.0;
+    p->table_axes = 1;
 }
 
 static void apply_explicit(const gen_plan_t *p, sc_sim_plan_opts_t *o)
@@ -32,6 +33,9 @@ static void apply_explicit(const gen_plan_t *p, sc_sim_plan_opts_t *o)
     }
     if (p->blocks > 0) {
         o->n_blocks = p->blocks;
+    }
+    if (p->t_reorient > 0.0) {
+        o->t_reorient = p->t_reorient;
     }
 }
 
@@ -65,6 +69,20 @@ int gen_plan_build(sc_sim_config_t *cfg, const gen_plan_t *p, char *err, size_t 
     if (!(fabs(p->rate_deg_s) > 0.0) || fabs(p->rate_deg_s) > 300.0) {
         snprintf(err, n, "rotation rate %g deg/s outside (0, 300]", p->rate_deg_s);
         return -1;
+    }
+    if (p->kind == GEN_PLAN_CUSTOM) {
+        if (p->duration > 0.0) {
+            snprintf(err, n, "--duration: a --cycles plan has its own length");
+            return -1;
+        }
+        st = sc_sim_plan_cycles(cfg, &o, p->table_axes, p->cyc, p->n_cycles);
+        if (st != SC_OK) {
+            snprintf(err, n, "--cycles: the simulator refused the plan (a rotation shorter than "
+                             "%.1f s, a pause <= 0, or more than %d re-mounts)",
+                     MIN_ROTATE(&o), SC_SIM_MAX_REMOUNTS);
+            return -1;
+        }
+        return 0;
     }
     if (p->duration > 0.0) {
         if (p->t_initial <= 0.0) {

@@ -9,7 +9,11 @@
 #include <stddef.h>
 #include "sc_sim.h"
 
-typedef enum { GEN_PLAN_THREE_CYCLES = 0, GEN_PLAN_MULTI_AXIS = 1 } gen_plan_kind_t;
+typedef enum {
+    GEN_PLAN_THREE_CYCLES = 0,
+    GEN_PLAN_MULTI_AXIS = 1,
+    GEN_PLAN_CUSTOM = 2       /* --cycles: the simulator's free plan (sc_sim_plan_cycles) */
+} gen_plan_kind_t;
 
 typedef enum {
     GEN_PROFILE_SELF_HEATING = 0,
@@ -27,6 +31,10 @@ typedef struct {
     /* explicit segment lengths (s; <= 0: the simulator's default) */
     double t_initial, t_pause, t_rotate, t_remount;
     int blocks;               /* multi-axis: blocks of x, y, z cycles (<= 0: default) */
+    double t_reorient;        /* custom, two-axis: axis change, s (<= 0: default) */
+    int table_axes;           /* custom: 1 one-axis table (re-mounts), 2 two-axis */
+    int n_cycles;             /* custom */
+    sc_sim_cycle_t cyc[SC_SIM_MAX_CYCLES];
 } gen_plan_t;
 
 void gen_plan_default(gen_plan_t *p);

@@ -387,6 +387,30 @@ sc_status_t sc_sim_plan_three_cycles(sc_sim_config_t *cfg, const sc_sim_plan_opt
 /* Multi-axis table: initial static, then n_blocks x (for x, y, z: rotate +,
  * pause, rotate -, pause, reorient -120 deg about axis 1). naxes = 2. */
 sc_status_t sc_sim_plan_multi_axis(sc_sim_config_t *cfg, const sc_sim_plan_opts_t *o);
+/* A free plan (sc_sim_plan_cycles): the initial static period o->t_initial,
+ * then cycles in any order (an axis may repeat). Cycle i: if its axis
+ * differs from the one along table axis 0, an axis change (naxes 1: a
+ * manual re-mount of o->t_remount, tumble or gap as o->remount_gap, as in
+ * the three-cycles plan; naxes 2: a move of the unit by -+120 deg about
+ * table axis 1 in o->t_reorient, as in the multi-axis plan); then a static
+ * wait of t_wait + t_pause, rotation + for t_rotate, pause t_pause,
+ * rotation - for t_rotate, pause t_pause, at o->rate. The three-cycles plan
+ * is exactly "x:300:20,y:300:20,z:300:20" with naxes 1. */
+#define SC_SIM_MAX_CYCLES 16
+typedef struct {
+    int axis;           /* instrument axis along table axis 0: 0 x, 1 y, 2 z */
+    double t_rotate;    /* each rotation (one direction, with ramps), s */
+    double t_pause;     /* static pauses inside the cycle, s */
+    double t_wait;      /* extra static before the cycle (after the axis change), s */
+} sc_sim_cycle_t;
+/* "A:R[:P[:W]],..." (A = x|y|z; R, P, W seconds; P defaults to
+ * default_pause, W to 0) into cyc[0..max-1]; the count, or -1 if malformed
+ * or more than max. */
+int sc_sim_parse_cycles(const char *s, double default_pause, sc_sim_cycle_t *cyc, int max);
+/* SC_E_ARG for naxes not 1 or 2, no cycles, a rotation shorter than its two
+ * ramps plus 1 s, a pause <= 0, a wait < 0 or too many re-mounts. */
+sc_status_t sc_sim_plan_cycles(sc_sim_config_t *cfg, const sc_sim_plan_opts_t *o, int naxes,
+                               const sc_sim_cycle_t *cyc, int n);
 void sc_sim_plan_clear(sc_sim_config_t *cfg);
 sc_status_t sc_sim_plan_add(sc_sim_config_t *cfg, const sc_sim_segment_t *seg);
 /* Convenience adders */

@@ -9,6 +9,7 @@
  * cycloidal rotation to the new mounting with two random wobbles of
  * sin^4-bump envelopes (zero rate and acceleration at both ends).
  */
+#include <stdlib.h>
 #include <math.h>
 #include <string.h>
 #include "sim_internal.h"
@@ -485,4 +486,115 @@ sc_status_t sc_sim_table_at(sc_sim_t *s, double t, sc_sim_table_t *tt)
         tt->in_gap = (g->type == SC_SIM_SEG_GAP);
     }
     return SC_OK;
+}
+
+/* Two-axis table: the unit is mounted with x along table axis 0; a move of
+ * -120 deg about axis 1 (the diagonal of the x mounting) takes x -> y -> z
+ * -> x along axis 0, as in the multi-axis plan, +120 deg the other way. */
+sc_status_t sc_sim_plan_cycles(sc_sim_config_t *cfg, const sc_sim_plan_opts_t *o, int naxes,
+                               const sc_sim_cycle_t *cyc, int n)
+{
+    static const int mounts[3] = {SC_SIM_MOUNT_X, SC_SIM_MOUNT_Y, SC_SIM_MOUNT_Z};
+    sc_sim_plan_opts_t d;
+    sc_status_t st = SC_OK;
+    int i, cur, n_remount = 0;
+    if (o == NULL) {
+        sc_sim_plan_opts_default(&d);
+        o = &d;
+    }
+    if (cfg == NULL || cyc == NULL || n < 1 || n > SC_SIM_MAX_CYCLES || (naxes != 1 && naxes != 2)
+        || !(o->t_initial > 0.0)) {
+        return SC_E_ARG;
+    }
+    for (i = 0; i < n; i++) {
+        if (cyc[i].axis < 0 || cyc[i].axis > 2 || !(cyc[i].t_rotate >= 2.0 * o->accel_time + 1.0)
+            || !(cyc[i].t_pause > 0.0) || !(cyc[i].t_wait >= 0.0)) {
+            return SC_E_ARG;
+        }
+    }
+    sc_sim_plan_clear(cfg);
+    cfg->naxes = naxes;
+    cfg->accel_time = o->accel_time;
+    cur = naxes == 1 ? cyc[0].axis : 0;
+    cfg->initial_mount = mounts[cur];
+    st |= sc_sim_plan_static(cfg, o->t_initial);
+    for (i = 0; i < n; i++) {
+        const sc_sim_cycle_t *c = &cyc[i];
+        if (c->axis != cur) {
+            if (naxes == 1) {
+                if (++n_remount > SC_SIM_MAX_REMOUNTS) {
+                    return SC_E_ARG;
+                }
+                st |= sc_sim_plan_remount(cfg, mounts[c->axis], o->t_remount, o->remount_gap);
+            } else {
+                const double step = c->axis == (cur + 1) % 3 ? -1.0 : 1.0;
+                st |= sc_sim_plan_move(cfg, 1, step * 2.0 * 3.14159265358979323846 / 3.0,
+                                       o->t_reorient);
+            }
+            cur = c->axis;
+        }
+        st |= sc_sim_plan_static(cfg, c->t_wait + c->t_pause);
+        st |= sc_sim_plan_rotate(cfg, 0, o->rate, c->t_rotate);
+        st |= sc_sim_plan_static(cfg, c->t_pause);
+        st |= sc_sim_plan_rotate(cfg, 0, -o->rate, c->t_rotate);
+        st |= sc_sim_plan_static(cfg, c->t_pause);
+    }
+    return st == SC_OK ? SC_OK : SC_E_ARG;
+}
+
+int sc_sim_parse_cycles(const char *str, double default_pause, sc_sim_cycle_t *cyc, int max)
+{
+    const char *p = str;
+    int n = 0;
+    if (str == NULL || cyc == NULL) {
+        return -1;
+    }
+    while (*p != '\0') {
+        sc_sim_cycle_t c;
+        char *e;
+        if (n >= max) {
+            return -1;
+        }
+        if (*p == 'x' || *p == 'X') {
+            c.axis = 0;
+        } else if (*p == 'y' || *p == 'Y') {
+            c.axis = 1;
+        } else if (*p == 'z' || *p == 'Z') {
+            c.axis = 2;
+        } else {
+            return -1;
+        }
+        p++;
+        if (*p != ':') {
+            return -1;
+        }
+        c.t_rotate = strtod(p + 1, &e);
+        if (e == p + 1) {
+            return -1;
+        }
+        p = e;
+        c.t_pause = default_pause;
+        c.t_wait = 0.0;
+        if (*p == ':') {
+            c.t_pause = strtod(p + 1, &e);
+            if (e == p + 1) {
+                return -1;
+            }
+            p = e;
+            if (*p == ':') {
+                c.t_wait = strtod(p + 1, &e);
+                if (e == p + 1) {
+                    return -1;
+                }
+                p = e;
+            }
+        }
+        cyc[n++] = c;
+        if (*p == ',') {
+            p++;
+        } else if (*p != '\0') {
+            return -1;
+        }
+    }
+    return n > 0 ? n : -1;
 }
