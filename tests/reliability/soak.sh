@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # soak.sh HOURS - float32 vs double soak (make soak): both grades, a plan of
 # HOURS simulated hours. Fails if D lost positivity (or an estimate became
-# non-finite) in any build, or, for the nav grade, a float estimate differs
+# non-finite) in any build, or, for either grade, a float estimate differs
 # from the double one by more than 0.2 of its sigma or a float sigma by more
-# than 2 %. The MEMS comparison is printed, not gated: the double build is
-# itself inconsistent on long MEMS runs (docs/RELIABILITY.md, finding F4),
-# and float-vs-double agreement of a diverged estimate means little.
+# than 2 %. (The MEMS comparison was not gated while the double build
+# diverged on long MEMS runs, finding F4 of docs/RELIABILITY.md; since the
+# MEMS changes of docs/MODEL-NOTES.md it does not.)
 set -u
 hours=${1:-3}
 out=build/reliability-soak
@@ -26,7 +26,7 @@ for g in nav mems; do
           if (dv > wv) { wv = dv; nv = $1 } if (ds > ws) { ws = ds; ns = $1 }
           e = ($2 - $4) / $3; if (e < 0) e = -e; if (e > we) we = e }
         END { printf "  %s float vs double: max |dvalue|/sigma %.4f (%s), max |dsigma|/sigma %.5f (%s); double max |err|/sigma %.2f\n", g, wv, nv, ws, ns, we;
-              exit (g == "nav" && (wv > 0.2 || ws > 0.02)) }' || { echo "soak: $g float differs from double beyond tolerance"; st=1; }
+              exit (wv > 0.2 || ws > 0.02) }' || { echo "soak: $g float differs from double beyond tolerance"; st=1; }
 done
 [ $st -eq 0 ] && echo "soak: passed ($hours h, nav and mems)" || echo "soak: FAILED"
 exit $st
