@@ -335,7 +335,7 @@ static void test_transform_leading_matches_dense_product(void **state)
     ref_rng_seed(&g, 461);
     for (t = 0; t < 12; t++) {
         const int n = t < 6 ? NM : 1 + t;
-        const int k = 1 + t % (n < SC_UD_MMAX ? n : SC_UD_MMAX);
+        const int k = 1 + t % (n < 2 ? n : 2);
         sc_real_t A[SC_UD_MMAX * SC_UD_MMAX];
         double Ad[SC_UD_MMAX * SC_UD_MMAX];
         sc_ud_t ud, ud0;
@@ -375,7 +375,7 @@ static void test_transform_leading_matches_dense_product(void **state)
         }
         ud = ud0;
         assert_int_equal(sc_ud_transform_leading(&ud, 0, A), SC_E_DIM);
-        assert_int_equal(sc_ud_transform_leading(&ud, SC_UD_MMAX + 1, A), SC_E_DIM);
+        assert_int_equal(sc_ud_transform_leading(&ud, 3, A), SC_E_DIM);
         assert_int_equal(sc_ud_transform_leading(NULL, k, A), SC_E_ARG);
         assert_int_equal(sc_ud_transform_leading(&ud, k, NULL), SC_E_ARG);
         A[0] = (sc_real_t)NAN;

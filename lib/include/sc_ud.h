@@ -283,7 +283,7 @@ sc_status_t sc_ud_cov_leading(const sc_ud_t *ud, int k, sc_real_t *P);
 
 /*
  * sc_ud_transform_leading: P := T P T^T with T = [[A, 0], [0, I]], A k x k
- * (row-major), 1 <= k <= SC_UD_MMAX: a linear change of the first k states
+ * (row-major), k = 1 or 2 (closed form): a linear change of the first k states
  * only (e.g. turning two of them by a known angle). With U partitioned as
  * in the structured time update, T U = [[A Ua, A Uab], [0, Ub]], so Ub and
  * Db stay, the cross block becomes A Uab and only the k x k block
@@ -291,8 +291,8 @@ sc_status_t sc_ud_cov_leading(const sc_ud_t *ud, int k, sc_real_t *P);
  * SC_E_ARG (NULL), SC_E_DIM (k), SC_E_NAN (non-finite A or leading block),
  * SC_E_NOT_POSDEF (A singular); a cross block that overflows to +-inf
  * (impossible for finite factors and a rotation) leaves the factor INVALID,
- * like the rank-one updates. Cost: k^2 (n - k) multiply-adds plus O(k^3):
- * about 170 for k = 2, n = 41 (about 1,200 x86-64 instructions, float).
+ * like the rank-one updates. Cost: k^2 (n - k) multiply-adds plus a few:
+ * about 170 for k = 2, n = 41.
  */
 sc_status_t sc_ud_transform_leading(sc_ud_t *ud, int k, const sc_real_t *A);
 

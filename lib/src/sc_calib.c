@@ -628,8 +628,8 @@ static void check_health(sc_calib_t *c);
  * g x_h + C' b_a as changed by psi e3 x C' b_a and learns about the tilt
  * and the horizontal accelerometer errors separately from nothing
  * (docs/MODEL-NOTES.md: with the two other MEMS changes, RMS error/sigma
- * over seeds 1-3 1.07 without, 0.88 with it). Once per cycle, about 2,000
- * instructions on the Cortex-M4F (compiled for size). */
+ * over seeds 1-3 1.07 without, 0.88 with it). Once per cycle, about 1,300
+ * instructions on the Cortex-M4F with its sincos. */
 static void turn_tilt(sc_calib_t *c, sc_real_t psi)
 {
     const sc_real_t cs = sc_cos(psi), sn = sc_sin(psi);

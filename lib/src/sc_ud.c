@@ -847,88 +847,65 @@ SC_COLD sc_status_t sc_ud_cov_leading(const sc_ud_t *ud, int k, sc_real_t *P)
 
 sc_status_t sc_ud_transform_leading(sc_ud_t *ud, int k, const sc_real_t *A)
 {
-    sc_real_t M[SC_UD_MMAX * SC_UD_MMAX], Q[SC_UD_MMAX * SC_UD_MMAX];
-    sc_real_t ua[SC_UD_MMAX * SC_UD_MMAX], da[SC_UD_MMAX];
-    sc_real_t sum = SC_R(0.0);
-    int i, j, m, col;
+    sc_real_t nd0, nd1 = SC_R(0.0), nu01 = SC_R(0.0), sum = SC_R(0.0);
+    int col;
     if (ud == NULL || A == NULL) {
         return SC_E_ARG;
     }
-    if (ud->n < 1 || ud->n > SC_UD_NMAX || k < 1 || k > SC_UD_MMAX || k > ud->n) {
+    if (ud->n < 1 || ud->n > SC_UD_NMAX || k < 1 || k > 2 || k > ud->n) {
         return SC_E_DIM;
     }
-    for (i = 0; i < k * k; i++) {
-        if (!sc_isfinite(A[i])) {
+    if (!sc_isfinite(A[0]) || (k == 2 && !sc_isfinite((A[1] + A[2]) + A[3]))) {
+        return SC_E_NAN;
+    }
+    if (k == 1) {
+        nd0 = A[0] * A[0] * ud->d[0];
+    } else {
+        /* Q = (A Ua) Da (A Ua)^T, Ua = [[1, u01], [0, 1]]; then its U-D
+         * factor: d1' = q11, u01' = q01 / q11, d0' = q00 - u01' q01 */
+        const sc_real_t d0 = ud->d[0], d1 = ud->d[1], u01 = ud->u[SC_UD_IDX(0, 1)];
+        const sc_real_t m01 = A[0] * u01 + A[1], m11 = A[2] * u01 + A[3];
+        const sc_real_t q00 = A[0] * A[0] * d0 + m01 * m01 * d1;
+        const sc_real_t q01 = A[0] * A[2] * d0 + m01 * m11 * d1;
+        const sc_real_t q11 = A[2] * A[2] * d0 + m11 * m11 * d1;
+        if (!sc_isfinite((q00 + q01) + q11)) {
             return SC_E_NAN;
         }
-    }
-    /* M = A Ua (Ua unit upper triangular), Q = M Da M^T */
-    for (i = 0; i < k; i++) {
-        for (j = 0; j < k; j++) {
-            sc_real_t s = A[i * k + j];
-            for (m = 0; m < j; m++) {
-                s += A[i * k + m] * ud->u[SC_UD_IDX(m, j)];
-            }
-            M[i * k + j] = s;
-        }
-    }
-    for (i = 0; i < k; i++) {
-        for (j = i; j < k; j++) {
-            sc_real_t s = SC_R(0.0);
-            for (m = 0; m < k; m++) {
-                s += M[i * k + m] * M[j * k + m] * ud->d[m];
-            }
-            Q[i * k + j] = s;
-            Q[j * k + i] = s;
-        }
-    }
-    /* Q = Ua' Da' Ua'^T, columns from the last (the U-D convention) */
-    for (j = k - 1; j >= 0; j--) {
-        sc_real_t s = Q[j * k + j];
-        for (m = j + 1; m < k; m++) {
-            s -= ua[j * k + m] * ua[j * k + m] * da[m];
-        }
-        if (!sc_isfinite(s)) {
-            return SC_E_NAN;
-        }
-        if (!(s > SC_R(0.0))) {
+        if (!(q11 > SC_R(0.0))) {
             return SC_E_NOT_POSDEF;
         }
-        da[j] = s;
-        for (i = 0; i < j; i++) {
-            sc_real_t t = Q[i * k + j];
-            for (m = j + 1; m < k; m++) {
-                t -= ua[i * k + m] * ua[j * k + m] * da[m];
-            }
-            ua[i * k + j] = t / s;
-        }
+        nd1 = q11;
+        nu01 = q01 / q11;
+        nd0 = q00 - nu01 * q01;
+    }
+    if (!sc_isfinite(nd0)) {
+        return SC_E_NAN;
+    }
+    if (!(nd0 > SC_R(0.0))) {
+        return SC_E_NOT_POSDEF;
     }
     /* the cross block A Uab, column by column (column col's first k
      * entries are contiguous in the packed storage) */
     for (col = k; col < ud->n; col++) {
         sc_real_t *uc = &ud->u[SC_UD_IDX(0, col)];
-        sc_real_t v[SC_UD_MMAX];
-        for (i = 0; i < k; i++) {
-            sc_real_t s = SC_R(0.0);
-            for (m = 0; m < k; m++) {
-                s += A[i * k + m] * uc[m];
-            }
-            v[i] = s;
-        }
-        for (i = 0; i < k; i++) {
-            uc[i] = v[i];
-            sum += v[i]; /* not finite iff some v is (or all of them near overflow) */
+        if (k == 1) {
+            uc[0] *= A[0];
+            sum += uc[0];
+        } else {
+            const sc_real_t u0 = uc[0], u1 = uc[1];
+            uc[0] = A[0] * u0 + A[1] * u1;
+            uc[1] = A[2] * u0 + A[3] * u1;
+            sum += uc[0] + uc[1]; /* not finite iff some entry is (or all near overflow) */
         }
     }
     if (!sc_isfinite(sum)) {
         ud->n = 0; /* overflow from finite inputs: the factor is invalid */
         return SC_E_NAN;
     }
-    for (j = 0; j < k; j++) {
-        ud->d[j] = da[j];
-        for (i = 0; i < j; i++) {
-            ud->u[SC_UD_IDX(i, j)] = ua[i * k + j];
-        }
+    ud->d[0] = nd0;
+    if (k == 2) {
+        ud->d[1] = nd1;
+        ud->u[SC_UD_IDX(0, 1)] = nu01;
     }
     return SC_OK;
 }
