@@ -130,11 +130,15 @@ SEEDS ?= 1 2 3
 host-accuracy: host
 	@bash host_sim/accuracy.sh $(HOST_B) $(RTF_DIR) $(SEEDS)
 
-# Rewrites the golden regression's expected result for this real type
-# (GOLDEN_LOG=1: regenerates the committed log first). Review the diff!
+# Rewrites the golden regression's expected result for this real type and
+# the fingerprint of the generator's golden log (the log itself is written
+# under the build directory, never committed). Review the diff!
 GOLDEN_DIR := tests/host/golden
 host-golden: host
-	@mkdir -p $(GOLDEN_DIR)
-	@if [ "$(GOLDEN_LOG)" = 1 ] || [ ! -f $(GOLDEN_DIR)/golden.lcmlog ]; then \
-	    $(SC_GEN) --log $(GOLDEN_DIR)/golden.lcmlog --grade nav --seed 7 --duration 60; fi
-	$(HOST_SIM) --log $(GOLDEN_DIR)/golden.lcmlog --out $(GOLDEN_DIR)/expected-$(SC_REAL).json --quiet
+	@mkdir -p $(GOLDEN_DIR) $(HOST_B)/golden
+	$(SC_GEN) --log $(HOST_B)/golden/golden.lcmlog --grade nav --seed 7 --duration 60 --quiet
+	@# gzip's trailer is the CRC-32 (IEEE) and the size of its input
+	@set -- $$(gzip -c $(HOST_B)/golden/golden.lcmlog | tail -c8 | od -An -tu4); \
+	{ echo "# sc_gen --log L --grade nav --seed 7 --duration 60: CRC-32 (IEEE) and size of L"; \
+	  printf '%08x %d\n' "$$1" "$$2"; } > $(GOLDEN_DIR)/golden-log.txt
+	$(HOST_SIM) --log $(HOST_B)/golden/golden.lcmlog --out $(GOLDEN_DIR)/expected-$(SC_REAL).json --quiet

@@ -20,18 +20,12 @@
 #define sc_fabs(x) fabs(x)
 #define sc_sin(x) sin(x)
 #define sc_cos(x) cos(x)
-#define sc_atan2(y, x) atan2(y, x)
-#define sc_asin(x) asin(x)
-#define sc_exp(x) exp(x)
 #define sc_floor(x) floor(x)
 #else
 #define sc_sqrt(x) sqrtf(x)
 #define sc_fabs(x) fabsf(x)
 #define sc_sin(x) sinf(x)
 #define sc_cos(x) cosf(x)
-#define sc_atan2(y, x) atan2f(y, x)
-#define sc_asin(x) asinf(x)
-#define sc_exp(x) expf(x)
 #define sc_floor(x) floorf(x)
 #endif
 

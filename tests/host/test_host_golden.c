@@ -1,6 +1,8 @@
-/* test_host_golden.c - the golden regression: a small committed log
- * (tests/host/golden/golden.lcmlog, 60 s, nav, seed 7) replayed by
- * host_sim and compared with the committed expected result of this build's
+/* test_host_golden.c - the golden regression: a small log (60 s, nav,
+ * seed 7) written by sc_gen, which is deterministic for a seed; its CRC-32
+ * and size are committed (tests/host/golden/golden-log.txt), so a change of
+ * the generator's output fails here and is deliberate too. The log is
+ * replayed by host_sim and compared with the committed expected result of this build's
  * real type (expected-double.json, expected-float.json), so that any
  * numerical change is deliberate: `make host-golden` (and SC_REAL=float)
  * rewrites the expected files, and the diff shows in review.
@@ -21,9 +23,10 @@
 #include <string.h>
 #include "ht_util.h"
 #include "sc_types.h"
+#include "sc_crc.h"
 
 #define GOLDEN_DIR HOST_TEST_DIR "/golden"
-#define GOLDEN_LOG GOLDEN_DIR "/golden.lcmlog"
+#define GOLDEN_FP GOLDEN_DIR "/golden-log.txt"
 #if SC_REAL_DOUBLE
 #define MINE "double"
 #define OTHER "float"
@@ -74,13 +77,30 @@ static double compare(const ht_result_t *got, const ht_result_t *exp, int strict
 static void replay(ht_result_t *got)
 {
     size_t n = 0;
-    char *log = ht_slurp(GOLDEN_LOG, &n);
+    unsigned long want_crc = 0, want_n = 0;
+    char *fp = ht_slurp(GOLDEN_FP, NULL), *log;
+    const char *line;
+    uint32_t crc;
+    assert_non_null(fp);
+    line = strchr(fp, '\n'); /* after the comment line */
+    assert_non_null(line);
+    assert_int_equal(sscanf(line + 1, "%lx %lu", &want_crc, &want_n), 2);
+    free(fp);
+    assert_int_equal(ht_sh("%s --log %s --grade nav --seed 7 --duration 60 --quiet", HT_GEN,
+                           ht_path("golden.lcmlog")),
+                     0);
+    log = ht_slurp(ht_path("golden.lcmlog"), &n);
     assert_non_null(log);
+    crc = ~sc_crc32_update(0xFFFFFFFFu, (const uint8_t *)log, n);
     free(log);
-    printf("    golden log: %zu bytes\n", n);
-    assert_true(n < 1000000);
-    assert_int_equal(ht_sh("%s --log %s --out %s --quiet 2>/dev/null", HT_HOST_SIM, GOLDEN_LOG,
-                           ht_path("golden.json")),
+    printf("    golden log: %zu bytes, CRC-32 %08lx (committed: %lu bytes, %08lx)\n", n,
+           (unsigned long)crc, want_n, want_crc);
+    if ((unsigned long)crc != want_crc || (unsigned long)n != want_n) {
+        printf("    sc_gen's output changed: if deliberate, `make host-golden` (both real types)\n");
+    }
+    assert_true((unsigned long)crc == want_crc && (unsigned long)n == want_n);
+    assert_int_equal(ht_sh("%s --log %s --out %s --quiet 2>/dev/null", HT_HOST_SIM,
+                           ht_path("golden.lcmlog"), ht_path("golden.json")),
                      0);
     assert_int_equal(ht_load_result(ht_path("golden.json"), got), 0);
 }
