@@ -24,7 +24,11 @@
 #include <string.h>
 #include "ht_util.h"
 
-#define EDGE_TOLERANCE 10 /* samples lost before the first or after the last received one */
+/* Samples lost before the first or after the last received one are no seq
+ * gap, so no receiver can count them; tbf drops in bursts, and a burst at
+ * the stream's end was 12 samples once on a loaded machine (the limit was
+ * 10). One second of stream at 100 Hz. */
+#define EDGE_TOLERANCE 100
 
 static int namespaces_available(void)
 {
