@@ -26,20 +26,32 @@ static void setup_run(sc_grade_t grade, int ideal, uint64_t seed, sc_sim_config_
     sc_config_default(c, grade);
 }
 
-/* Noise-free, quantisation-free data: systematic model, frame or
- * integration errors show first here. Every parameter whose sigma shrank at
- * least 5x must be within 1 sigma. (The target is 0.5 sigma; measured here
- * 0.58 sigma (seed 1, gyro.bias_tc.y), and 0.81 / 0.73 on seeds 2 / 3
- * (gyro.bias_tc.x). The temperature derivative's 4 s lag is part of it:
- * tuned to 2 s / 1 s (sc_thermal_tune_for_lag) seed 1 gives 0.47 / 0.44
- * (then acc.gamma.zz), seeds 2 and 3 at 1 s 0.67 and 0.55. The rest is not
- * explained yet; the bound is the honest one until it is.) */
+/* Noise-free data: systematic model, frame or integration errors show
+ * first here. A correct filter is not error-free on such data: its
+ * posterior mean on z = H x is m - x = P P0^-1 (m0 - x), the a priori
+ * errors pulled through the final covariance, and over truths drawn from
+ * the prior that term has the spread sqrt(diag(P P0^-1 P)). Where a
+ * parameter is correlated with one the data barely inform (gyro.bias and
+ * gyro.bias_tc with gyro.bias_tdot, s0/sig 1.4-3.3 on this profile) the
+ * spread is 0.36-0.38 sigma although the parameter's own sigma shrank 6-10x
+ * (seed 1): given the exact temperature rate, the a priori part alone
+ * exceeds 0.5 sigma on 8 of seeds 1-12. The spec's target, every parameter
+ * whose sigma shrank at least 5x within 0.5 sigma, is therefore checked on
+ * the error minus that a priori part (run_sim: err_prior, the whole error
+ * of an exact linear filter on noise-free data), i.e. on what model,
+ * linearisation and integration errors add. The raw error
+ * keeps the old bound of 1 sigma. Measured (docs/MODEL-NOTES.md, seeds 1-12):
+ * without the a priori part at most 0.45 sigma except seed 5, 0.88
+ * (acc.gamma.zz: the magnitude's second-order term in the axial
+ * accelerometer bias of the first cycle, open); seed 1 0.36, raw 0.47.
+ * The temperature sensor is configured noise-free too (run_sim), which sets the
+ * rate estimator's lag to 1.9 s instead of 4 s. */
 static void test_noise_free_nav_errors_within_sigma(void **state)
 {
     sc_sim_config_t s;
     sc_config_t c;
     int i, checked = 0;
-    double worst = 0.0;
+    double worst = 0.0, worst_sys = 0.0;
     (void)state;
     setup_run(SC_GRADE_NAV, 1, 1, &s, &c);
     assert_int_equal(run_sim(&s, &c, &g_out), 0);
@@ -49,19 +61,26 @@ static void test_noise_free_nav_errors_within_sigma(void **state)
     for (i = 0; i < SC_N_PARAMS; i++) {
         if (g_out.sigma0[i] / g_out.sigma[i] >= 5.0) {
             const double r = fabs(g_out.err[i] / g_out.sigma[i]);
+            const double rs = fabs((g_out.err[i] - g_out.err_prior[i]) / g_out.sigma[i]);
             checked++;
             if (r > worst) {
                 worst = r;
             }
-            if (r >= 1.0) {
-                printf("    %s: error %.3g sigma %.3g\n", sc_state_info(SC_N_NAV + i)->name,
-                       g_out.err[i], g_out.sigma[i]);
+            if (rs > worst_sys) {
+                worst_sys = rs;
+            }
+            if (r >= 1.0 || rs >= 0.5) {
+                printf("    %s: error %.3g a priori part %.3g sigma %.3g\n",
+                       sc_state_info(SC_N_NAV + i)->name, g_out.err[i], g_out.err_prior[i],
+                       g_out.sigma[i]);
             }
             assert_true(r < 1.0);
+            assert_true(rs < 0.5);
         }
     }
-    printf("    noise-free nav: %d parameters shrank >= 5x, worst |error|/sigma %.2f\n", checked,
-           worst);
+    printf("    noise-free nav: %d parameters shrank >= 5x, worst |error|/sigma %.2f, "
+           "without the a priori part %.2f\n",
+           checked, worst, worst_sys);
     assert_true(checked >= 30);
 }
 
@@ -95,47 +114,47 @@ static void test_noisy_nav_errors_consistent_with_sigmas(void **state)
     assert_true(worst < 4.0);
 }
 
-/* MEMS grade (10 mg, 3000 ppm, 50 deg/h errors): consistent on seeds 1-3
- * since the tilt states turn with the fed-back azimuth, the scale columns
- * use the noise-free specific force and |f| - g is weighted for its shared
- * second-order bias (docs/MODEL-NOTES.md). Measured (double and float):
- * seeds 1-3 RMS error/sigma 0.88 pooled (0.72 / 0.82 / 1.07), worst 2.6
- * sigma (before: 1.90, worst 8.7); seeds 4-6, reported apart, RMS 1.51,
- * worst 7.6 (seed 5, acc.bias.z: a first-cycle product of the cross-axis
- * scale and the unresolved axial bias, still open; before: RMS 9.3, worst
- * 39). Health: no re-inflation and no biased innovations on any of them
- * (before these changes every run showed biased innovations at the first
- * re-mount), which also means the health check does not see seed 5. */
+/* MEMS grade (10 mg, 3000 ppm, 50 deg/h errors), seeds 1-6: the spec's
+ * bounds (RMS error/sigma 0.6..1.5, none beyond 4). What it took is in
+ * docs/MODEL-NOTES.md: the tilt states turn with the fed-back azimuth, the
+ * scale columns use the noise-free specific force, |f| - g is weighted for
+ * its shared second-order bias, and what the accelerometer bias states take
+ * up of the scale error times the unresolved tilt is given back when the
+ * tilt is resolved. Measured (double): seeds 1-3 RMS 0.71 / 0.84 / 1.07,
+ * seeds 4-6 0.90 / 0.97 / 1.10, worst 2.95 sigma (seed 6,
+ * gyro.bias_tc.y); before the last change seed 5 was 7.6 sigma off
+ * (acc.bias.z). Health: no re-inflation and no biased innovations. */
 static void test_noisy_mems_errors_consistent_with_sigmas(void **state)
 {
-    double ss[2] = {0.0, 0.0}, worst[2] = {0.0, 0.0};
-    int n[2] = {0, 0}, k, i;
+    double ss = 0.0, worst = 0.0;
+    int n = 0, k, i;
     (void)state;
     for (k = 1; k <= 6; k++) {
         sc_sim_config_t s;
         sc_config_t c;
-        const int g = k <= 3 ? 0 : 1;
+        double ssk = 0.0;
         setup_run(SC_GRADE_MEMS, 0, (uint64_t)k, &s, &c);
         assert_int_equal(run_sim(&s, &c, &g_out), 0);
         assert_int_equal(g_out.res.counters.numeric_errors, 0);
-        assert_true(g_out.res.health != SC_HEALTH_DIVERGED);
+        assert_int_equal(g_out.res.health, SC_HEALTH_OK);
         for (i = 0; i < SC_N_PARAMS; i++) {
             const double r = g_out.err[i] / g_out.sigma[i];
-            ss[g] += r * r;
-            n[g]++;
-            if (fabs(r) > worst[g]) {
-                worst[g] = fabs(r);
+            ss += r * r;
+            ssk += r * r;
+            n++;
+            if (fabs(r) > worst) {
+                worst = fabs(r);
             }
         }
-        printf("    mems seed %d: health %s (biased-innovation episodes %u, reinflations %u)\n", k,
-               sc_health_str(g_out.res.health), g_out.res.counters.innov_biased,
-               g_out.res.counters.reinflations);
+        printf("    mems seed %d: RMS error/sigma %.2f, health %s (biased-innovation episodes %u, "
+               "reinflations %u)\n",
+               k, sqrt(ssk / SC_N_PARAMS), sc_health_str(g_out.res.health),
+               g_out.res.counters.innov_biased, g_out.res.counters.reinflations);
     }
-    printf("    noisy mems, seeds 1-3: RMS error/sigma %.2f, max %.2f; seeds 4-6: RMS %.2f, "
-           "max %.2f (target 0.6..1.5, < 4: met on 1-3, not on 4-6)\n",
-           sqrt(ss[0] / n[0]), worst[0], sqrt(ss[1] / n[1]), worst[1]);
-    assert_true(sqrt(ss[0] / n[0]) > 0.6 && sqrt(ss[0] / n[0]) < 1.2 && worst[0] < 3.5);
-    assert_true(sqrt(ss[1] / n[1]) < 2.0 && worst[1] < 10.0);
+    printf("    noisy mems, seeds 1-6 x %d parameters: RMS error/sigma %.2f, max %.2f\n",
+           SC_N_PARAMS, sqrt(ss / n), worst);
+    assert_true(sqrt(ss / n) > 0.6 && sqrt(ss / n) < 1.5);
+    assert_true(worst < 4.0);
 }
 
 /* Filter health: a jump of every gyro bias at 1500 s (nav grade, whose

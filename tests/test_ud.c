@@ -858,6 +858,80 @@ static void test_add_diag_matches_rank1_with_unit_vector(void **state)
     printf("    add_diag vs P + q e_k e_k': max rel P error %.1e (tol %.0e)\n", worst, TOL_P);
 }
 
+/* sc_ud_shear: state i := state i + k state m is P := T P T^T with
+ * T = I + k e_i e_m^T and x := T x, against the dense product, for every
+ * pair i < m; sc_ud_variance against the diagonal of P; bad arguments
+ * leave the factor unchanged. */
+static void test_shear_and_variance_match_dense(void **state)
+{
+    static double P0[NM * NM], Pref[NM * NM], Pa[NM * NM];
+    double worst = 0.0, worst_v = 0.0;
+    sc_real_t x[NM];
+    ref_rng_t g;
+    const int n = NM;
+    int i, m, r, c;
+    (void)state;
+    ref_rng_seed(&g, 403);
+    for (i = 0; i < n; i++) {
+        for (m = i + 1; m < n; m++) {
+            sc_ud_t a, b;
+            const double k = ref_rng_range(&g, -3.0, 3.0);
+            double x0[NM], e;
+            random_factor(&g, n, 1e6, &a, P0);
+            for (r = 0; r < n; r++) {
+                x[r] = (sc_real_t)ref_rng_range(&g, -1.0, 1.0);
+                x0[r] = (double)x[r];
+            }
+            /* T P T^T: row i += k row m, then column i += k column m */
+            memcpy(Pref, P0, sizeof(double) * (size_t)(n * n));
+            for (c = 0; c < n; c++) {
+                Pref[i * n + c] += k * P0[m * n + c];
+            }
+            for (r = 0; r < n; r++) {
+                Pref[r * n + i] += k * Pref[r * n + m];
+            }
+            b = a;
+            assert_int_equal(sc_ud_shear(&a, x, i, m, (sc_real_t)k), SC_OK);
+            ud_to_double(&a, Pa);
+            assert_true(p_close(n, Pa, Pref, TOL_P, &e));
+            if (e > worst) {
+                worst = e;
+            }
+            for (r = 0; r < n; r++) {
+                const double want = r == i ? x0[i] + (double)(sc_real_t)k * x0[m] : x0[r];
+                assert_true(fabs((double)x[r] - want) <= 1e-5 * (1.0 + fabs(want)));
+            }
+            for (r = 0; r < n; r++) {
+                sc_real_t v;
+                assert_int_equal(sc_ud_variance(&a, r, &v), SC_OK);
+                e = fabs((double)v - Pa[r * n + r]) / Pa[r * n + r];
+                if (e > worst_v) {
+                    worst_v = e;
+                }
+                assert_true(e < TOL_P);
+            }
+            /* refused: i >= m, out of range, NULL, non-finite k */
+            a = b;
+            assert_int_equal(sc_ud_shear(&a, x, m, i, SC_R(1.0)), SC_E_DIM);
+            assert_int_equal(sc_ud_shear(&a, x, i, n, SC_R(1.0)), SC_E_DIM);
+            assert_int_equal(sc_ud_shear(&a, NULL, i, m, SC_R(1.0)), SC_E_ARG);
+            assert_int_equal(sc_ud_shear(&a, x, i, m, (sc_real_t)NAN), SC_E_NAN);
+            assert_memory_equal(&a, &b, sizeof a);
+        }
+    }
+    {
+        sc_ud_t a;
+        sc_real_t v = SC_R(7.0);
+        random_factor(&g, n, 1e6, &a, P0);
+        assert_int_equal(sc_ud_variance(&a, n, &v), SC_E_DIM);
+        assert_int_equal(sc_ud_variance(&a, -1, &v), SC_E_DIM);
+        assert_int_equal(sc_ud_variance(&a, 0, NULL), SC_E_ARG);
+        assert_true(v == SC_R(7.0));
+    }
+    printf("    shear vs T P T': max rel P error %.1e; variance vs diag(P) %.1e (tol %.0e)\n",
+           worst, worst_v, TOL_P);
+}
+
 /* P(0:k, 0:k) = diag(var), P(0:k, k:n) = 0, the trailing block unchanged
  * bit for bit; errors leave the factor unchanged. */
 static void test_reset_leading_gives_fresh_uncorrelated_leading_states(void **state)
@@ -1636,6 +1710,7 @@ int main(void)
         cmocka_unit_test(test_structured_leaves_lower_block_untouched),
         cmocka_unit_test(test_rank1_matches_dense_sum),
         cmocka_unit_test(test_add_diag_matches_rank1_with_unit_vector),
+        cmocka_unit_test(test_shear_and_variance_match_dense),
         cmocka_unit_test(test_reset_leading_gives_fresh_uncorrelated_leading_states),
         cmocka_unit_test(test_transform_leading_matches_dense_product),
         cmocka_unit_test(test_float32_stress_ud_stays_posdef_where_conventional_fails),

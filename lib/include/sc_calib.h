@@ -183,7 +183,9 @@ typedef struct {
     sc_real_t u_hat[3];             /* the filter's Earth rate, computed frame, rad/s */
     sc_real_t u_sd[3];              /* the Earth rate the integrator removes itself */
     sc_real_t C_prev[9];            /* C' of the previous sample */
+#if SC_WITH_LEVER
     sc_real_t w_prev[3];            /* previous raw rate (lever-arm compensation) */
+#endif
     sc_ud_struct_ws_t ws;
     sc_model_rows_t rows;
     /* intake */
@@ -215,6 +217,9 @@ typedef struct {
     sc_model_temps_t temps_latched;
     sc_comp_t comp_latched;
     sc_real_t u_hat_latched[3];
+    sc_real_t e_unres[3];           /* variance of the scale columns' specific
+                                       force error, instrument axes, (m/s^2)^2,
+                                       at the previous cycle (sc_step) */
     /* health */
     sc_real_t nis;                  /* running mean of nu^2/s */
     sc_real_t nu_mean[2];           /* running means of nu/sqrt(s), E and N components */
@@ -271,7 +276,7 @@ sc_status_t sc_compensate(const sc_coeffs_t *k, const sc_real_t dtheta_lsb,
 
 /* Checkpoint: the whole state, versioned, with a CRC-32. */
 #define SC_CHECKPOINT_MAGIC 0x53434B50u /* "SCKP" */
-#define SC_CHECKPOINT_VERSION 2u
+#define SC_CHECKPOINT_VERSION 3u
 size_t sc_checkpoint_size(void);
 /* Writes sc_checkpoint_size() bytes; SC_E_ARG if cap is smaller. */
 sc_status_t sc_checkpoint_save(const sc_calib_t *c, uint8_t *buf, size_t cap, size_t *len);

@@ -146,6 +146,12 @@ sc_status_t sc_ud_to_cov(const sc_ud_t *ud, sc_real_t *P);
 sc_status_t sc_ud_variances(const sc_ud_t *ud, sc_real_t *var);
 
 /*
+ * *var = P(k, k) alone, 0 <= k < n. Errors as sc_ud_variances, SC_E_DIM for
+ * k out of range. Cost n - k.
+ */
+sc_status_t sc_ud_variance(const sc_ud_t *ud, int k, sc_real_t *var);
+
+/*
  * Bierman scalar measurement update for z = h x_true + v, var(v) = r.
  *
  *   x      state correction estimate (n), updated in place: x += K nu.
@@ -261,6 +267,17 @@ sc_status_t sc_ud_rank1_update(sc_ud_t *ud, sc_real_t c, const sc_real_t *v);
  * k out of range.
  */
 sc_status_t sc_ud_add_diag(sc_ud_t *ud, int k, sc_real_t q);
+
+/*
+ * sc_ud_shear: state i := state i + k state m, for i < m: x_i += k x_m and
+ * P := T P T^T with T = I + k e_i e_m^T (a change of what state i means,
+ * e.g. a bias state that turns out to have carried k times another
+ * parameter). With U unit upper triangular, T U is row i of U plus k times
+ * row m, still unit upper triangular (row m is zero left of column m), so
+ * U := T U and D stays: exact. Errors (unchanged): SC_E_ARG (NULL),
+ * SC_E_DIM (not 0 <= i < m < n), SC_E_NAN (non-finite k). Cost n - m.
+ */
+sc_status_t sc_ud_shear(sc_ud_t *ud, sc_real_t *x, int i, int m, sc_real_t k);
 
 /*
  * sc_ud_reset_leading: gives the first k states fresh, uncorrelated

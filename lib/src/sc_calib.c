@@ -365,7 +365,11 @@ static sc_status_t integrate(sc_calib_t *c, const int32_t dth[3], const int32_t 
         raw_v[i] = (sc_real_t)dv[i] * c->cfg.dv_lsb;
         du[i] = c->u_hat[i] - c->u_sd[i];
     }
+    #if SC_WITH_LEVER
     sc_model_correction(&c->comp, raw_th, raw_v, dt, c->w_prev, cth, cv);
+#else
+    sc_model_correction(&c->comp, raw_th, raw_v, dt, NULL, cth, cv);
+#endif
     /* The integrator removes u_sd; the filter's Earth rate is u_hat: the
      * difference enters as a body rate -C'^T du, C' predicted to this
      * sample's middle as C_prev (I + [dtheta x]):
@@ -643,11 +647,79 @@ static void turn_tilt(sc_calib_t *c, sc_real_t psi)
     }
 }
 
+/* The scale columns are built on the specific force the computed frame
+ * implies, g C'^T e3 (integrate), which is off by its tilt error:
+ * e = g C'^T (x x e3), instrument axes. The model leaves out the residual
+ * scale error times e, dGamma e. While the tilt is unresolved (across the
+ * table axis during a cycle, where it is known only together with the axial
+ * accelerometer bias) e is constant in the instrument axes and so is
+ * dGamma e: the accelerometer bias states take it up, B = b + dGamma e. When
+ * the tilt gets resolved, here by the tilt change dx of this cycle's
+ * updates, the e that was there is revealed, e^ = g C'^T (dx x e3), and
+ * b = B - dGamma e^ is a known linear change of the bias states
+ * (sc_ud_shear, exact: the bias estimates then follow the scale estimates as
+ * those improve). What is left, dGamma (e - e^), is released as a one-time
+ * random walk of the variance the bias states took up, sum_j var(dGamma_ij)
+ * times the drop in E[e_j^2]: the term is a product of two errors, and e^
+ * is mapped to the instrument axes as they are when it is revealed, during a
+ * re-mount not as they were while it was taken up (docs/MODEL-NOTES.md:
+ * MEMS, 12 seeds, worst error 7.6 -> 2.95 sigma; the shear alone 2.99, the
+ * variance alone 4.1). The nav grade's terms are smaller but so are its
+ * bias sigmas (golden seed 5: acc.bias.z error 1.63 -> 0.81 ug, sigma 1.09
+ * -> 1.14 ug). Cost: about 2 x 6 rank-one and shear operations on the
+ * leading 14 states per cycle. */
+static void release_scale_products(sc_calib_t *c, const sc_real_t dx[2])
+{
+    static const int gam_r[6] = {0, 1, 1, 2, 2, 2};
+    static const int gam_c[6] = {0, 0, 1, 0, 1, 2};
+    const sc_model_acc_t *const a = &c->acc_latched;
+    const sc_real_t gm = c->cfg.gravity * MRAD; /* m/s^2 per mrad of tilt */
+    const sc_real_t kg = sc_state_info(SC_X_ACC_GAMMA)->si_per_unit
+                         / sc_state_info(SC_X_ACC_BIAS)->si_per_unit;
+    const sc_real_t x0 = c->x[SC_X_ATT], x1 = c->x[SC_X_ATT + 1];
+    sc_real_t Pt[4], v[3], eh[3], q[3] = {SC_R(0.0), SC_R(0.0), SC_R(0.0)};
+    int i, m;
+    if (!(a->T > SC_R(0.0)) || sc_ud_cov_leading(&c->ud, 2, Pt) != SC_OK) {
+        return;
+    }
+    for (i = 0; i < 3; i++) {
+        /* column i of the interval's mean C', horizontal rows */
+        const sc_real_t c0 = a->G0[i] / a->T, c1 = a->G0[3 + i] / a->T;
+        eh[i] = gm * (c0 * dx[1] - c1 * dx[0]);
+        /* E[e_i^2] left after the feedback (x: the part not yet applied) */
+        v[i] = gm * gm * (c0 * c0 * (Pt[3] + x1 * x1) - SC_R(2.0) * c0 * c1 * (Pt[1] + x0 * x1)
+                          + c1 * c1 * (Pt[0] + x0 * x0));
+    }
+    for (m = 0; m < 6; m++) {
+        const int r = SC_X_ACC_BIAS + gam_r[m], k = SC_X_ACC_GAMMA + m, j = gam_c[m];
+        const sc_real_t drop = c->e_unres[j] - v[j];
+        sc_real_t pg;
+        if (!estimated(c, r) || !estimated(c, k)) {
+            continue;
+        }
+        if (sc_ud_shear(&c->ud, c->x, r, k, -eh[j] * kg) != SC_OK) {
+            c->cnt.numeric_errors++;
+        }
+        if (drop > SC_R(0.0) && sc_ud_variance(&c->ud, k, &pg) == SC_OK) {
+            q[gam_r[m]] += (pg + c->x[k] * c->x[k]) * kg * kg * drop;
+        }
+    }
+    for (i = 0; i < 3; i++) {
+        c->e_unres[i] = v[i];
+        /* below a quarter of the precision of the state's D, d + q == d:
+         * nothing to do (most cycles once the tilt is resolved) */
+        if (q[i] > SC_R(0.25) * SC_REAL_EPS * c->ud.d[SC_X_ACC_BIAS + i]
+            && sc_ud_add_diag(&c->ud, SC_X_ACC_BIAS + i, q[i]) != SC_OK) {
+            c->cnt.numeric_errors++;
+        }
+    }
+}
+
 sc_status_t sc_step(sc_calib_t *c)
 {
     sc_model_env_t env;
     sc_model_rows_t *o;
-    sc_real_t xa[3], x_applied[NS];
+    sc_real_t xa[3], x_applied[NS], xt[2];
     sc_real_t r_mag = SC_R(0.0);
     sc_status_t st;
     int i, k, nmeas;
@@ -746,6 +818,8 @@ sc_status_t sc_step(sc_calib_t *c)
          * no_temperature), so no estimate is taken from it */
         nmeas = 0;
     }
+    xt[0] = c->x[SC_X_ATT];
+    xt[1] = c->x[SC_X_ATT + 1];
     for (i = 0; i < nmeas; i++) {
         sc_real_t nu = SC_R(0.0), s = SC_R(1.0);
         st = sc_ud_bierman_update(&c->ud, c->x, &o->H[i * NS], o->z[i],
@@ -771,11 +845,16 @@ sc_status_t sc_step(sc_calib_t *c)
             }
         }
     }
+    xt[0] = c->x[SC_X_ATT] - xt[0]; /* what this cycle's updates moved the tilt */
+    xt[1] = c->x[SC_X_ATT + 1] - xt[1];
     /* now relative to what was applied at the latch */
     for (i = 0; i < NS; i++) {
         if (i >= 3 || c->att_applied) {
             c->x[i] -= x_applied[i];
         }
+    }
+    if (nmeas > 0) {
+        release_scale_products(c, xt);
     }
     if (c->att_applied != 0 && x_applied[SC_X_ATT + 2] != SC_R(0.0)) {
         turn_tilt(c, x_applied[SC_X_ATT + 2] * MRAD);

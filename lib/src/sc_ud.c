@@ -251,6 +251,36 @@ sc_status_t sc_ud_variances(const sc_ud_t *ud, sc_real_t *var)
     return SC_OK;
 }
 
+sc_status_t sc_ud_variance(const sc_ud_t *ud, int k, sc_real_t *var)
+{
+    sc_status_t st = check_factor(ud);
+    sc_real_t v;
+    int j;
+    if (st != SC_OK) {
+        return st;
+    }
+    if (var == NULL) {
+        return SC_E_ARG;
+    }
+    if (k < 0 || k >= ud->n) {
+        return SC_E_DIM;
+    }
+    v = ud->d[k];
+    {
+        int base = SC_UD_IDX(0, k + 1); /* column j starts here */
+        for (j = k + 1; j < ud->n; j++) {
+            const sc_real_t ukj = ud->u[base + k];
+            v += ud->d[j] * ukj * ukj;
+            base += j;
+        }
+    }
+    if (!sc_isfinite(v)) {
+        return SC_E_NAN;
+    }
+    *var = v;
+    return SC_OK;
+}
+
 /* ---- Bierman scalar measurement update ---------------------------------- */
 
 /*
@@ -789,6 +819,30 @@ sc_status_t sc_ud_add_diag(sc_ud_t *ud, int k, sc_real_t q)
     return agee_turner(ud, beta * dk, w, k - 1);
 }
 
+sc_status_t sc_ud_shear(sc_ud_t *ud, sc_real_t *x, int i, int m, sc_real_t k)
+{
+    int j;
+    if (ud == NULL || x == NULL) {
+        return SC_E_ARG;
+    }
+    if (ud->n < 1 || ud->n > SC_UD_NMAX || i < 0 || i >= m || m >= ud->n) {
+        return SC_E_DIM;
+    }
+    if (!sc_isfinite(k)) {
+        return SC_E_NAN;
+    }
+    x[i] += k * x[m];
+    ud->u[SC_UD_IDX(i, m)] += k;
+    {
+        int base = SC_UD_IDX(0, m + 1); /* column j starts here */
+        for (j = m + 1; j < ud->n; j++) {
+            ud->u[base + i] += k * ud->u[base + m];
+            base += j;
+        }
+    }
+    return SC_OK;
+}
+
 SC_COLD sc_status_t sc_ud_reset_leading(sc_ud_t *ud, int k, const sc_real_t *var)
 {
     int i, j;
@@ -820,7 +874,7 @@ SC_COLD sc_status_t sc_ud_reset_leading(sc_ud_t *ud, int k, const sc_real_t *var
 
 
 
-SC_COLD sc_status_t sc_ud_cov_leading(const sc_ud_t *ud, int k, sc_real_t *P)
+sc_status_t sc_ud_cov_leading(const sc_ud_t *ud, int k, sc_real_t *P)
 {
     int i, j, m;
     if (ud == NULL || P == NULL) {
@@ -829,17 +883,45 @@ SC_COLD sc_status_t sc_ud_cov_leading(const sc_ud_t *ud, int k, sc_real_t *P)
     if (ud->n < 1 || ud->n > SC_UD_NMAX || k < 1 || k > ud->n) {
         return SC_E_DIM;
     }
-    /* P(i, j) = sum_{m >= max(i, j)} U(i, m) U(j, m) D(m), U(i, i) = 1 */
-    for (i = 0; i < k; i++) {
-        for (j = i; j < k; j++) {
-            sc_real_t s = SC_R(0.0);
-            for (m = j; m < ud->n; m++) {
-                const sc_real_t ui = m == i ? SC_R(1.0) : ud->u[SC_UD_IDX(i, m)];
-                const sc_real_t uj = m == j ? SC_R(1.0) : ud->u[SC_UD_IDX(j, m)];
-                s += ui * uj * ud->d[m];
+    /* P(i, j) = sum_{m >= max(i, j)} U(i, m) U(j, m) D(m), U(i, i) = 1,
+     * column by column (the same order of the sums as term by term) */
+    if (k == 2) {
+        /* the filter's case, once or twice per cycle */
+        sc_real_t s00 = ud->d[0], s01 = SC_R(0.0), s11 = ud->d[1];
+        const sc_real_t u01 = ud->u[SC_UD_IDX(0, 1)];
+        int base = SC_UD_IDX(0, 2); /* column m starts here */
+        s00 += u01 * u01 * ud->d[1];
+        s01 += u01 * ud->d[1];
+        for (m = 2; m < ud->n; m++) {
+            const sc_real_t a = ud->u[base], b = ud->u[base + 1], dm = ud->d[m];
+            s00 += a * a * dm;
+            s01 += a * b * dm;
+            s11 += b * b * dm;
+            base += m;
+        }
+        P[0] = s00;
+        P[1] = s01;
+        P[2] = s01;
+        P[3] = s11;
+        return SC_OK;
+    }
+    for (i = 0; i < k * k; i++) {
+        P[i] = SC_R(0.0);
+    }
+    for (m = 0; m < ud->n; m++) {
+        const sc_real_t *const col = COL(ud->u, m);
+        const sc_real_t dm = ud->d[m];
+        for (i = 0; i < k && i <= m; i++) {
+            const sc_real_t ui = i == m ? SC_R(1.0) : col[i];
+            for (j = i; j < k && j <= m; j++) {
+                const sc_real_t uj = j == m ? SC_R(1.0) : col[j];
+                P[i * k + j] += ui * uj * dm;
             }
-            P[i * k + j] = s;
-            P[j * k + i] = s;
+        }
+    }
+    for (i = 0; i < k; i++) {
+        for (j = i + 1; j < k; j++) {
+            P[j * k + i] = P[i * k + j];
         }
     }
     return SC_OK;

@@ -5,7 +5,8 @@
  * sc_step) and mirroring the library's decisions in that cycle (how many of
  * the three components it used, from its counters; the variance the third
  * was used with, rows.r3_mg2; the turn of the tilt states by the azimuth the
- * latch applied).
+ * latch applied; the release of the accelerometer scale-error products,
+ * recomputed from the library's means and the dense P).
  *
  * Tolerance on every sigma (41 states, every cycle): 1e-6 relative in the
  * double build; in the float build the U-D factors are float32 while the
@@ -33,6 +34,9 @@ typedef struct {
     double P[N * N], M[N * N];
     sc_counters_t before;
     double psi; /* azimuth the latch applied (rad), 0 if none */
+    double x_pre[N];   /* the library's mean before sc_step */
+    int att_applied;
+    double e_unres[3]; /* the mirror's own E[e_j^2] of the previous cycle */
     double max_rel;
     int max_at_cycle, max_state;
     long steps, updates, deferred;
@@ -127,6 +131,66 @@ static void joseph(dense_t *d, const double *h, double r)
     }
 }
 
+/* P <- T P T^T, T = I + k e_i e_m^T */
+static void shear(dense_t *d, int i, int m, double k)
+{
+    int j;
+    for (j = 0; j < N; j++) {
+        d->P[i * N + j] += k * d->P[m * N + j];
+    }
+    for (j = 0; j < N; j++) {
+        d->P[j * N + i] += k * d->P[j * N + m];
+    }
+}
+
+/* The library's release of the scale-error products (sc_calib.c,
+ * release_scale_products), recomputed in double from the dense P: the tilt
+ * change of this cycle's updates from the library's means before and after
+ * (undoing the subtraction of what was applied and the turn), the shears of
+ * the bias states by the revealed e, and the variance released. */
+static void release(dense_t *d, const sc_calib_t *cal, const double *phi)
+{
+    static const int gam_r[6] = {0, 1, 1, 2, 2, 2};
+    static const int gam_c[6] = {0, 0, 1, 0, 1, 2};
+    const double gm = (double)cal->cfg.gravity * 1e-3;
+    const double kg = (double)sc_state_info(SC_X_ACC_GAMMA)->si_per_unit
+                      / (double)sc_state_info(SC_X_ACC_BIAS)->si_per_unit;
+    const sc_model_acc_t *a = &cal->acc_latched;
+    const double cs = cos(d->psi), sn = sin(d->psi);
+    const double p0 = (double)cal->x[0], p1 = (double)cal->x[1];
+    double xs[2], dx[2], v[3], eh[3], q[3] = {0.0, 0.0, 0.0};
+    int i, k, m;
+    /* before the turn: x = R(psi) x_post; before the subtraction: + x_pre */
+    xs[0] = cs * p0 - sn * p1;
+    xs[1] = sn * p0 + cs * p1;
+    for (i = 0; i < 2; i++) {
+        double xa = 0.0;
+        for (k = 0; k < N; k++) {
+            xa += phi[i * N + k] * d->x_pre[k];
+        }
+        dx[i] = xs[i] + (d->att_applied ? d->x_pre[i] : 0.0) - xa;
+    }
+    for (i = 0; i < 3; i++) {
+        const double c0 = (double)a->G0[i] / (double)a->T, c1 = (double)a->G0[3 + i] / (double)a->T;
+        eh[i] = gm * (c0 * dx[1] - c1 * dx[0]);
+        v[i] = gm * gm * (c0 * c0 * (d->P[N + 1] + xs[1] * xs[1])
+                          - 2.0 * c0 * c1 * (d->P[1] + xs[0] * xs[1])
+                          + c1 * c1 * (d->P[0] + xs[0] * xs[0]));
+    }
+    for (m = 0; m < 6; m++) {
+        const int r = SC_X_ACC_BIAS + gam_r[m], g = SC_X_ACC_GAMMA + m, j = gam_c[m];
+        const double xg = (double)cal->x[g];
+        shear(d, r, g, -eh[j] * kg);
+        if (d->e_unres[j] - v[j] > 0.0) {
+            q[gam_r[m]] += (d->P[g * N + g] + xg * xg) * kg * kg * (d->e_unres[j] - v[j]);
+        }
+    }
+    for (i = 0; i < 3; i++) {
+        d->e_unres[i] = v[i];
+        d->P[(SC_X_ACC_BIAS + i) * N + SC_X_ACC_BIAS + i] += q[i];
+    }
+}
+
 static void hook(void *user, const sc_calib_t *cal, int post)
 {
     dense_t *d = user;
@@ -142,6 +206,10 @@ static void hook(void *user, const sc_calib_t *cal, int post)
         }
         d->before = cal->cnt;
         d->psi = cal->att_applied ? (double)cal->x[SC_X_ATT + 2] * 1e-3 : 0.0;
+        d->att_applied = cal->att_applied;
+        for (i = 0; i < N; i++) {
+            d->x_pre[i] = (double)cal->x[i];
+        }
         return;
     }
     {
@@ -169,6 +237,9 @@ static void hook(void *user, const sc_calib_t *cal, int post)
             }
             joseph(d, h, k == 2 ? (double)o->r3_mg2 : (double)o->r_mg2);
             d->updates++;
+        }
+        if (used > 0) {
+            release(d, cal, phi);
         }
         if (d->psi != 0.0) {
             /* the tilt states turn with the frame: P <- T P T^T, rows and

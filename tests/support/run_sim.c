@@ -22,6 +22,42 @@ int run_sim_index(int k)
     return -1;
 }
 
+/* The part of the final error that the a priori values explain. For a
+ * linear model without process noise the posterior mean is
+ * m = P (P0^-1 m0 + H^T R^-1 z); on noise-free data z = H x, so
+ * m - x = P P0^-1 (m0 - x): the a priori errors of the parameters, -truth
+ * when m0 = 0, pulled through the final covariance. Over truths drawn from
+ * the prior its covariance is P P0^-1 P, whose diagonal (prior_spread) is
+ * small against P only where no poorly determined parameter is
+ * correlated with the one at hand. The frame states' a priori errors are
+ * left out (re-initialised at every alignment, uninformative). */
+static void prior_term(const sc_calib_t *cal, const sc_config_t *cc, const double *truth,
+                       run_sim_out_t *out)
+{
+    static sc_real_t P[SC_N_STATES * SC_N_STATES];
+    double e0[SC_N_STATES];
+    int a, b;
+    if (sc_ud_to_cov(&cal->ud, P) != SC_OK) {
+        return;
+    }
+    for (b = SC_N_NAV; b < SC_N_STATES; b++) {
+        const int sb = run_sim_index(b);
+        const double t = sb >= 0 ? truth[sb] / (double)sc_state_info(b)->si_per_unit : 0.0;
+        e0[b] = ((double)cc->p0[b] - t) / ((double)cc->sigma0[b] * (double)cc->sigma0[b]);
+    }
+    for (a = SC_N_NAV; a < SC_N_STATES; a++) {
+        const double u = (double)sc_state_info(a)->si_per_unit;
+        double e = 0.0, v = 0.0;
+        for (b = SC_N_NAV; b < SC_N_STATES; b++) {
+            const double pab = (double)P[a * SC_N_STATES + b];
+            e += pab * e0[b];
+            v += pab * pab / ((double)cc->sigma0[b] * (double)cc->sigma0[b]);
+        }
+        out->err_prior[a - SC_N_NAV] = e * u;
+        out->prior_spread[a - SC_N_NAV] = sqrt(v) * u;
+    }
+}
+
 int run_sim(const sc_sim_config_t *scfg, const sc_config_t *ccfg, run_sim_out_t *out)
 {
     sc_sim_t *sim = malloc(sizeof *sim);
@@ -44,6 +80,13 @@ int run_sim(const sc_sim_config_t *scfg, const sc_config_t *ccfg, run_sim_out_t 
     cc.dtheta_lsb_lo = (sc_real_t)(scfg->dtheta_lsb - (double)cc.dtheta_lsb);
     cc.dv_lsb = (sc_real_t)scfg->dv_lsb;
     cc.temp_lsb_c = (sc_real_t)scfg->temp_lsb;
+    /* a noise-free stream has a noise-free temperature sensor, and the
+     * integrator would configure it so: the rate estimator's lag follows
+     * from the configured noise at the fixed rate_psd (sc_thermal.h; 4 s at
+     * the default 0.005 C, 1.9 s for 1/256 C quantisation alone) */
+    if (scfg->noise_free) {
+        cc.thermal.noise_c = (sc_real_t)0.0;
+    }
     cc.latitude_rad = (sc_real_t)scfg->latitude;
     cc.gravity = (sc_real_t)scfg->gravity;
     cc.t_ref_c = (sc_real_t)scfg->t_ref;
@@ -98,6 +141,7 @@ int run_sim(const sc_sim_config_t *scfg, const sc_config_t *ccfg, run_sim_out_t 
         }
     }
     sc_get_result(cal, &out->res);
+    prior_term(cal, &cc, sim->unit[0].p, out);
     for (i = 0; i < SC_N_PARAMS; i++) {
         const int s = run_sim_index(SC_N_NAV + i);
         out->truth[i] = s >= 0 ? sim->unit[0].p[s] : 0.0;
@@ -116,15 +160,20 @@ int run_sim(const sc_sim_config_t *scfg, const sc_config_t *ccfg, run_sim_out_t 
 void run_sim_print(const run_sim_out_t *o)
 {
     int i;
-    printf("%-20s %13s %13s %13s %13s %8s %8s  (%s)\n", "parameter", "truth", "error",
-           "sigma", "sigma0", "err/sig", "s0/sig", "internal units");
+    printf("%-20s %13s %13s %13s %13s %8s %8s %8s %8s  (%s)\n", "parameter", "truth", "error",
+           "sigma", "sigma0", "err/sig", "s0/sig", "sys/sig", "pri/sig", "internal units");
     for (i = 0; i < SC_N_PARAMS; i++) {
         const sc_state_info_t *inf = sc_state_info(SC_N_NAV + i);
         const double u = (double)inf->si_per_unit;
-        printf("%-20s %13.5g %13.5g %13.5g %13.5g %8.2f %8.1f  %s\n", inf->name,
+        printf("%-20s %13.5g %13.5g %13.5g %13.5g %8.2f %8.1f %8.2f %8.2f  %s\n", inf->name,
                o->truth[i] / u, o->err[i] / u, o->sigma[i] / u, o->sigma0[i] / u,
-               o->err[i] / o->sigma[i], o->sigma0[i] / o->sigma[i], inf->eng_unit);
+               o->err[i] / o->sigma[i], o->sigma0[i] / o->sigma[i],
+               (o->err[i] - o->err_prior[i]) / o->sigma[i], o->prior_spread[i] / o->sigma[i],
+               inf->eng_unit);
     }
+    printf("sys/sig: (error - its a priori part -P P0^-1 (truth - p0)) / sigma, the part of the\n"
+           "error a linear noise-free filter would not have; pri/sig: spread of that a priori\n"
+           "part over truths drawn from the prior, sqrt(diag(P P0^-1 P)) / sigma\n");
     printf("samples %u used %u lost %u cycles %u meas used %u rejected %u numeric %u "
            "realign %u late %u notemp %u\n",
            o->res.counters.samples, o->res.counters.used, o->res.counters.lost,

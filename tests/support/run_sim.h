@@ -9,6 +9,10 @@ typedef struct {
     double sigma[SC_N_PARAMS];   /* SI */
     double sigma0[SC_N_PARAMS];  /* SI */
     double truth[SC_N_PARAMS];
+    double err_prior[SC_N_PARAMS];   /* part of err the a priori values explain:
+                                        -P P0^-1 (truth - p0), SI (noise-free, linear) */
+    double prior_spread[SC_N_PARAMS]; /* its spread over truths drawn from the prior,
+                                         sqrt(diag(P P0^-1 P)), SI */
     sc_result_t res;
     long imu_events, temp_events;
     long checkpoint_at;          /* in: checkpoint and restore after this IMU sample (0: no) */
