@@ -39,49 +39,53 @@ static void setup_run(sc_grade_t grade, int ideal, uint64_t seed, sc_sim_config_
  * whose sigma shrank at least 5x within 0.5 sigma, is therefore checked on
  * the error minus that a priori part (run_sim: err_prior, the whole error
  * of an exact linear filter on noise-free data), i.e. on what model,
- * linearisation and integration errors add. The raw error
- * keeps the old bound of 1 sigma. Measured (docs/MODEL-NOTES.md, seeds 1-12):
- * without the a priori part at most 0.45 sigma except seed 5, 0.88
- * (acc.gamma.zz: the magnitude's second-order term in the axial
- * accelerometer bias of the first cycle, open); seed 1 0.36, raw 0.47.
- * The temperature sensor is configured noise-free too (run_sim), which sets the
- * rate estimator's lag to 1.9 s instead of 4 s. */
+ * linearisation and integration errors add; the raw error must be within
+ * 0.5 sigma plus 3 times the a priori part's spread. Seeds 1-6. Measured
+ * (docs/MODEL-NOTES.md, seeds 1-12): without the a priori part at most
+ * 0.24 sigma (seed 6, gyro.bias_tc.y; before the two releases of sc_step's
+ * second-order terms seed 5 was 1.09); raw at most 0.65 of its bound
+ * (seed 11). The temperature sensor is configured noise-free too
+ * (run_sim), which sets the rate estimator's lag to 1.9 s instead of 4 s. */
 static void test_noise_free_nav_errors_within_sigma(void **state)
 {
-    sc_sim_config_t s;
-    sc_config_t c;
-    int i, checked = 0;
-    double worst = 0.0, worst_sys = 0.0;
+    uint64_t seed;
     (void)state;
-    setup_run(SC_GRADE_NAV, 1, 1, &s, &c);
-    assert_int_equal(run_sim(&s, &c, &g_out), 0);
-    assert_int_equal(g_out.res.phase, SC_PHASE_RUNNING);
-    assert_int_equal(g_out.res.counters.meas_rejected, 0);
-    assert_int_equal(g_out.res.counters.numeric_errors, 0);
-    for (i = 0; i < SC_N_PARAMS; i++) {
-        if (g_out.sigma0[i] / g_out.sigma[i] >= 5.0) {
-            const double r = fabs(g_out.err[i] / g_out.sigma[i]);
-            const double rs = fabs((g_out.err[i] - g_out.err_prior[i]) / g_out.sigma[i]);
-            checked++;
-            if (r > worst) {
-                worst = r;
+    for (seed = 1; seed <= 6; seed++) {
+        sc_sim_config_t s;
+        sc_config_t c;
+        int i, checked = 0;
+        double worst = 0.0, worst_sys = 0.0;
+        setup_run(SC_GRADE_NAV, 1, seed, &s, &c);
+        assert_int_equal(run_sim(&s, &c, &g_out), 0);
+        assert_int_equal(g_out.res.phase, SC_PHASE_RUNNING);
+        assert_int_equal(g_out.res.counters.meas_rejected, 0);
+        assert_int_equal(g_out.res.counters.numeric_errors, 0);
+        for (i = 0; i < SC_N_PARAMS; i++) {
+            if (g_out.sigma0[i] / g_out.sigma[i] >= 5.0) {
+                const double r = fabs(g_out.err[i] / g_out.sigma[i]);
+                const double rs = fabs((g_out.err[i] - g_out.err_prior[i]) / g_out.sigma[i]);
+                const double bound = 0.5 + 3.0 * g_out.prior_spread[i] / g_out.sigma[i];
+                checked++;
+                if (r / bound > worst) {
+                    worst = r / bound;
+                }
+                if (rs > worst_sys) {
+                    worst_sys = rs;
+                }
+                if (r >= bound || rs >= 0.5) {
+                    printf("    seed %d %s: error %.3g a priori part %.3g (spread %.3g) sigma %.3g\n",
+                           (int)seed, sc_state_info(SC_N_NAV + i)->name, g_out.err[i],
+                           g_out.err_prior[i], g_out.prior_spread[i], g_out.sigma[i]);
+                }
+                assert_true(r < bound);
+                assert_true(rs < 0.5);
             }
-            if (rs > worst_sys) {
-                worst_sys = rs;
-            }
-            if (r >= 1.0 || rs >= 0.5) {
-                printf("    %s: error %.3g a priori part %.3g sigma %.3g\n",
-                       sc_state_info(SC_N_NAV + i)->name, g_out.err[i], g_out.err_prior[i],
-                       g_out.sigma[i]);
-            }
-            assert_true(r < 1.0);
-            assert_true(rs < 0.5);
         }
+        printf("    noise-free nav seed %d: %d parameters shrank >= 5x, worst |error|/sigma "
+               "without the a priori part %.2f, raw error at %.2f of its bound\n",
+               (int)seed, checked, worst_sys, worst);
+        assert_true(checked >= 30);
     }
-    printf("    noise-free nav: %d parameters shrank >= 5x, worst |error|/sigma %.2f, "
-           "without the a priori part %.2f\n",
-           checked, worst, worst_sys);
-    assert_true(checked >= 30);
 }
 
 /* Noisy data over several seeds: normalised errors consistent with the
@@ -120,9 +124,10 @@ static void test_noisy_nav_errors_consistent_with_sigmas(void **state)
  * scale columns use the noise-free specific force, |f| - g is weighted for
  * its shared second-order bias, and what the accelerometer bias states take
  * up of the scale error times the unresolved tilt is given back when the
- * tilt is resolved. Measured (double): seeds 1-3 RMS 0.71 / 0.84 / 1.07,
- * seeds 4-6 0.90 / 0.97 / 1.10, worst 2.95 sigma (seed 6,
- * gyro.bias_tc.y); before the last change seed 5 was 7.6 sigma off
+ * tilt is resolved (and what the common scales took up of the magnitude's
+ * second-order term). Measured (double): seeds 1-6 RMS 0.71 / 0.81 / 1.09
+ * / 0.85 / 0.88 / 1.11, pooled 0.92, worst 2.95 sigma (seed 6,
+ * gyro.bias_tc.y); before the releases seed 5 was 7.6 sigma off
  * (acc.bias.z). Health: no re-inflation and no biased innovations. */
 static void test_noisy_mems_errors_consistent_with_sigmas(void **state)
 {

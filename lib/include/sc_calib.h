@@ -43,6 +43,7 @@
 #ifndef SC_CALIB_H
 #define SC_CALIB_H
 
+#include <stdbool.h>
 #include "sc_types.h"
 #include "sc_params.h"
 #include "sc_ud.h"
@@ -194,7 +195,6 @@ typedef struct {
     int64_t interval_start_us;
     int32_t last_seq;
     int32_t rej_since_good;          /* rejected samples since the last good one */
-    int32_t have_last;
     int32_t last_dth[3], last_dv[3]; /* last good sample, for bridging */
     int32_t nominal_dt_us;
     int32_t max_dth_counts, max_dv_counts; /* plausibility limits per sample */
@@ -205,9 +205,10 @@ typedef struct {
     sc_strapdown_t sd;
     sc_comp_t comp;
     sc_model_temps_t temps;
-    int32_t temps_substituted;
-    int32_t temps_missing;
-    int32_t temps_missing_latched;
+    bool temps_substituted;
+    bool temps_missing;
+    bool temps_missing_latched;
+    bool have_last;                  /* last_dth, last_dv hold a good sample */
     sc_model_acc_t acc;
     /* the latched interval, waiting for sc_step */
     int32_t pending;
@@ -220,6 +221,7 @@ typedef struct {
     sc_real_t e_unres[3];           /* variance of the scale columns' specific
                                        force error, instrument axes, (m/s^2)^2,
                                        at the previous cycle (sc_step) */
+    sc_real_t e_rev[3];             /* that error as revealed so far, m/s^2 */
     /* health */
     sc_real_t nis;                  /* running mean of nu^2/s */
     sc_real_t nu_mean[2];           /* running means of nu/sqrt(s), E and N components */
@@ -276,7 +278,7 @@ sc_status_t sc_compensate(const sc_coeffs_t *k, const sc_real_t dtheta_lsb,
 
 /* Checkpoint: the whole state, versioned, with a CRC-32. */
 #define SC_CHECKPOINT_MAGIC 0x53434B50u /* "SCKP" */
-#define SC_CHECKPOINT_VERSION 3u
+#define SC_CHECKPOINT_VERSION 4u
 size_t sc_checkpoint_size(void);
 /* Writes sc_checkpoint_size() bytes; SC_E_ARG if cap is smaller. */
 sc_status_t sc_checkpoint_save(const sc_calib_t *c, uint8_t *buf, size_t cap, size_t *len);

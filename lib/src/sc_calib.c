@@ -197,8 +197,8 @@ static void query_temps(sc_calib_t *c, int64_t t_us, sc_model_temps_t *t)
             t->dT_g[i] = SC_R(0.0);
             t->Tdot_g[i] = SC_R(0.0);
         }
-        c->temps_missing = 1;
-        c->temps_substituted = 0;
+        c->temps_missing = true;
+        c->temps_substituted = false;
         return;
     }
     for (i = 0; i < 3; i++) {
@@ -206,7 +206,7 @@ static void query_temps(sc_calib_t *c, int64_t t_us, sc_model_temps_t *t)
         t->dT_g[i] = o.temp_c[3 + i] - c->cfg.t_ref_c;
         t->Tdot_g[i] = o.rate_c_s[3 + i];
     }
-    c->temps_missing = 0;
+    c->temps_missing = false;
     c->temps_substituted = o.substituted != 0u;
 }
 
@@ -435,9 +435,9 @@ static void maybe_close_interval(sc_calib_t *c, int64_t t_us)
     c->u_hat_latched[1] = c->u_hat[1];
     c->u_hat_latched[2] = c->u_hat[2];
     c->temps_missing_latched = c->temps_missing;
-    if (c->temps_missing != 0) {
+    if (c->temps_missing) {
         c->cnt.no_temperature++;
-    } else if (c->temps_substituted != 0) {
+    } else if (c->temps_substituted) {
         c->cnt.temp_substituted++;
     } else {
         /* every temperature measured: nothing to count */
@@ -513,7 +513,7 @@ sc_status_t sc_push_imu(sc_calib_t *c, int64_t utime_us, int32_t seq,
         return SC_E_ARG;
     }
     c->cnt.samples++;
-    if (c->have_last != 0) {
+    if (c->have_last) {
         dseq = (int32_t)((uint32_t)seq - (uint32_t)c->last_seq);
         if (dseq == 0) {
             c->cnt.rej_duplicate++;
@@ -538,7 +538,7 @@ sc_status_t sc_push_imu(sc_calib_t *c, int64_t utime_us, int32_t seq,
         return SC_E_REJECTED;
     }
     if (!c->have_last) {
-        c->have_last = 1;
+        c->have_last = true;
         c->last_seq = seq;
         c->last_utime_us = utime_us;
         c->t0_us = utime_us;
@@ -668,6 +668,44 @@ static void turn_tilt(sc_calib_t *c, sc_real_t psi)
  * bias sigmas (golden seed 5: acc.bias.z error 1.63 -> 0.81 ug, sigma 1.09
  * -> 1.14 ug). Cost: about 2 x 6 rank-one and shear operations on the
  * leading 14 states per cycle. */
+/* The |f| - g component's row is the accelerometer rows projected on the
+ * measured up direction, which is off the true one by df_perp / g; against
+ * it the measurement carries -|df_perp|^2 / 2g, and while the tilt is
+ * unresolved df_perp holds the e of release_scale_products below (the axial error of a
+ * cycle: 14 ug for the nav grade's 1.7 mg, seed 5). A constant |f| offset
+ * during a rotation is, to the model, a common scale of the axes across
+ * e and nothing else, so those scales take up -|e|^2 / 2g^2. When e is
+ * revealed (e^, accumulated in e_rev while it is being revealed) that is
+ * given back, in the mean: Gamma_ii += (|a|^2 - a_i^2) / 2g^2 for the
+ * accumulated a, incrementally. During a cycle a lies along one instrument
+ * axis; the formula's off-diagonal terms come only from e^ being mapped to
+ * the axes as they turn at a re-mount, and are left out (with them MEMS
+ * seeds 5 and 12 reach 3.2 and 3.4 sigma in acc.gamma.zy). The sum restarts
+ * once what is left unrevealed is below 1 % of it. Measured, noise-free
+ * nav, seeds 1-12, worst error without its a priori part: 0.88 -> 0.24
+ * sigma (seed 5 acc.gamma.zz 0.88 -> 0.18; docs/MODEL-NOTES.md). */
+static void release_magnitude_product(sc_calib_t *c, const sc_real_t eh[3], const sc_real_t v[3])
+{
+    const sc_real_t k = SC_R(1.0) / (SC_R(2.0) * c->cfg.gravity * c->cfg.gravity
+                                     * sc_state_info(SC_X_ACC_GAMMA)->si_per_unit);
+    static const int diag[3] = {0, 2, 5}; /* acc.gamma.xx, yy, zz */
+    sc_real_t o2 = SC_R(0.0), n2 = SC_R(0.0), left = SC_R(0.0), an[3];
+    int i;
+    for (i = 0; i < 3; i++) {
+        an[i] = c->e_rev[i] + eh[i];
+        o2 += c->e_rev[i] * c->e_rev[i];
+        n2 += an[i] * an[i];
+        left += v[i];
+    }
+    for (i = 0; i < 3; i++) {
+        const int m = SC_X_ACC_GAMMA + diag[i];
+        if (estimated(c, m) != 0) {
+            c->x[m] += ((n2 - an[i] * an[i]) - (o2 - c->e_rev[i] * c->e_rev[i])) * k;
+        }
+        c->e_rev[i] = left < SC_R(0.01) * n2 ? SC_R(0.0) : an[i];
+    }
+}
+
 static void release_scale_products(sc_calib_t *c, const sc_real_t dx[2])
 {
     static const int gam_r[6] = {0, 1, 1, 2, 2, 2};
@@ -704,6 +742,7 @@ static void release_scale_products(sc_calib_t *c, const sc_real_t dx[2])
             q[gam_r[m]] += (pg + c->x[k] * c->x[k]) * kg * kg * drop;
         }
     }
+    release_magnitude_product(c, eh, v);
     for (i = 0; i < 3; i++) {
         c->e_unres[i] = v[i];
         /* below a quarter of the precision of the state's D, d + q == d:
@@ -812,7 +851,7 @@ sc_status_t sc_step(sc_calib_t *c)
             }
         }
     }
-    if (c->temps_missing_latched != 0) {
+    if (c->temps_missing_latched) {
         /* without a valid temperature and rate the temperature terms cannot
          * be modelled: the interval only propagates (counted at the latch as
          * no_temperature), so no estimate is taken from it */
