@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "sch_text.h"
 #include "hs_config.h"
 
 #define MAX_LINE 1024
@@ -64,22 +65,6 @@ static int in_list(const char *s, const char *const *list, size_t count)
     return 0;
 }
 
-static int real_of(const char *s, double *out)
-{
-    char *end;
-    errno = 0;
-    *out = strtod(s, &end);
-    return errno == 0 && end != s && *end == 0 && isfinite(*out) ? 0 : -1;
-}
-
-static int int_of(const char *s, long lo, long hi, long *out)
-{
-    char *end;
-    errno = 0;
-    *out = strtol(s, &end, 10);
-    return errno == 0 && end != s && *end == 0 && *out >= lo && *out <= hi ? 0 : -1;
-}
-
 static int yes_no(const char *s, int *out)
 {
     if (strcmp(s, "yes") == 0) {
@@ -91,34 +76,6 @@ static int yes_no(const char *s, int *out)
         return 0;
     }
     return -1;
-}
-
-/* Splits a line (comment removed) into words; the count (MAX_WORDS + 1: more). */
-static int words(char *s, char *w[MAX_WORDS])
-{
-    int k = 0;
-    char *hash = strchr(s, '#');
-    if (hash != NULL) {
-        *hash = 0;
-    }
-    for (;;) {
-        while (*s != 0 && isspace((unsigned char)*s)) {
-            s++;
-        }
-        if (*s == 0) {
-            return k;
-        }
-        if (k == MAX_WORDS) {
-            return MAX_WORDS + 1;
-        }
-        w[k++] = s;
-        while (*s != 0 && !isspace((unsigned char)*s)) {
-            s++;
-        }
-        if (*s != 0) {
-            *s++ = 0;
-        }
-    }
 }
 
 static int group_of(const char *name, uint32_t *bit)
@@ -167,7 +124,7 @@ static int per_parameter(sc_config_t *c, const char *key, const char *name, cons
     const int wild = len > 2 && strcmp(name + len - 2, ".*") == 0;
     double v;
     int i, matched = 0;
-    if (real_of(val, &v) != 0) {
+    if (sch_text_real(val, &v) != 0) {
         snprintf(why, WHY, "%s %s: not a finite number: '%s'", key, name, val);
         return -1;
     }
@@ -258,17 +215,13 @@ static int apply(hs_config_t *hc, char **w, int nw, int line, sc_grade_t base, i
                                "modify)");
             return -1;
         }
-        if (strcmp(w[1], "nav") == 0) {
-            g = SC_GRADE_NAV;
-        } else if (strcmp(w[1], "mems") == 0) {
-            g = SC_GRADE_MEMS;
-        } else {
+        if (sch_text_grade(w[1], &g) != 0) {
             snprintf(why, WHY, "grade: nav or mems, not '%s'", w[1]);
             return -1;
         }
         if (grade_given && g != base) {
             snprintf(why, WHY, "grade %s disagrees with --grade %s", w[1],
-                     base == SC_GRADE_MEMS ? "mems" : "nav");
+                     sch_text_grade_name(base));
             return -1;
         }
         hc->grade_line = line;
@@ -309,7 +262,7 @@ static int apply(hs_config_t *hc, char **w, int nw, int line, sc_grade_t base, i
     }
     if (strcmp(k, "filter_period_us") == 0 || strcmp(k, "align_s") == 0 ||
         strcmp(k, "max_bridge") == 0) {
-        if (int_of(w[1], INT32_MIN, INT32_MAX, &l) != 0) {
+        if (sch_text_long(w[1], INT32_MIN, INT32_MAX, &l) != 0) {
             snprintf(why, WHY, "%s: not an integer: '%s'", k, w[1]);
             return -1;
         }
@@ -322,7 +275,7 @@ static int apply(hs_config_t *hc, char **w, int nw, int line, sc_grade_t base, i
         }
         return 0;
     }
-    if (real_of(w[1], &v) != 0) {
+    if (sch_text_real(w[1], &v) != 0) {
         snprintf(why, WHY, "%s: not a finite number: '%s'", k, w[1]);
         return -1;
     }
@@ -378,7 +331,7 @@ int hs_config_load(const char *path, sc_grade_t grade, int grade_given, hs_confi
             rc = -1;
             break;
         }
-        nw = words(buf, w);
+        nw = sch_text_words(buf, w, MAX_WORDS);
         if (nw == 0) {
             continue;
         }

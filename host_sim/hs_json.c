@@ -1,6 +1,7 @@
 /* hs_json.c - the result JSON (hs_json.h). */
 #include <math.h>
 #include <stdio.h>
+#include "sch_text.h"
 #include "hs_json.h"
 
 /* sc_real_t round-trips with 9 (float) or 17 (double) significant digits */
@@ -84,7 +85,7 @@ static void unit(FILE *f, const hs_units_t *t, const hs_unit_t *u, const sc_resu
     fputs("     \"name\": ", f);
     hs_json_str(f, u->name);
     fprintf(f, ", \"grade\": \"%s\", \"phase\": \"%s\", \"health\": \"%s\",\n",
-            t->grade == SC_GRADE_MEMS ? "mems" : "nav",
+            sch_text_grade_name(t->grade),
             r->phase == SC_PHASE_RUNNING ? "running" : "wait_static",
             sc_health_str(r->health));
     counters(f, c);

@@ -2,6 +2,7 @@
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
+#include "sch_text.h"
 #include "hs_opts.h"
 
 void hs_opts_default(hs_opts_t *o)
@@ -39,14 +40,6 @@ void hs_opts_usage(FILE *f)
           "  --resume           with --checkpoint: start from its newest valid record (a\n"
           "                     log is skipped up to it); none or damaged: from scratch\n",
           f);
-}
-
-static int num(const char *s, double *out)
-{
-    char *end;
-    errno = 0;
-    *out = strtod(s, &end);
-    return errno == 0 && end != s && *end == 0 ? 0 : -1;
 }
 
 /* The optional URL after --lcm / --publish. */
@@ -101,27 +94,23 @@ int hs_opts_parse(int argc, char **argv, hs_opts_t *o, char *err, size_t n)
             } else if (strcmp(a, "--checkpoint") == 0) {
                 o->checkpoint_dir = v;
             } else if (strcmp(a, "--checkpoint-every") == 0) {
-                if (num(v, &o->checkpoint_every_s) != 0 || !(o->checkpoint_every_s >= 0.01)) {
+                if (sch_text_number(v, &o->checkpoint_every_s) != 0 || !(o->checkpoint_every_s >= 0.01)) {
                     snprintf(err, n, "--checkpoint-every: seconds >= 0.01");
                     return -1;
                 }
             } else if (strcmp(a, "--grade") == 0) {
                 o->grade_given = 1;
-                if (strcmp(v, "nav") == 0) {
-                    o->grade = SC_GRADE_NAV;
-                } else if (strcmp(v, "mems") == 0) {
-                    o->grade = SC_GRADE_MEMS;
-                } else {
+                if (sch_text_grade(v, &o->grade) != 0) {
                     snprintf(err, n, "--grade: nav or mems, not '%s'", v);
                     return -1;
                 }
             } else if (strcmp(a, "--tick") == 0) {
-                if (num(v, &o->tick_s) != 0 || !(o->tick_s >= 0.01)) {
+                if (sch_text_number(v, &o->tick_s) != 0 || !(o->tick_s >= 0.01)) {
                     snprintf(err, n, "--tick: a period >= 0.01 s");
                     return -1;
                 }
             } else if (strcmp(a, "--timeout") == 0) {
-                if (num(v, &o->timeout_s) != 0 || !(o->timeout_s >= 0.0)) {
+                if (sch_text_number(v, &o->timeout_s) != 0 || !(o->timeout_s >= 0.0)) {
                     snprintf(err, n, "--timeout: seconds >= 0");
                     return -1;
                 }

@@ -1,6 +1,7 @@
 /* hs_report.c - the report in engineering units (hs_report.h). */
 #include <math.h>
 #include <string.h>
+#include "sch_text.h"
 #include "hs_report.h"
 
 /* Group of a parameter name: everything before the last '.'. */
@@ -85,7 +86,7 @@ static void unit_report(FILE *f, const hs_units_t *t, const hs_unit_t *u)
     }
     fprintf(f, "unit %d \"%s\": %s, %s grade a priori, %.1f s, t_ref %.2f C\n", (int)u->unit_id,
             u->name, r.phase == SC_PHASE_RUNNING ? "calibrating" : "still waiting to align",
-            t->grade == SC_GRADE_MEMS ? "mems" : "nav", (double)r.duration_s,
+            sch_text_grade_name(t->grade), (double)r.duration_s,
             (double)r.t_ref_c);
     fprintf(f, "  samples %u (used %u), lost %u (seq gaps seen by host_sim: %ld), rejected %u, "
                "bridged %u; temperature readings %ld (lost %ld)\n",

@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include "sch_text.h"
 #include "gen_opts.h"
 #include "gen_stream.h"
 #include "gen_truth.h"
@@ -71,7 +72,7 @@ static int generate(int argc, char **argv, sc_sim_config_t *cfg, sc_sim_t *sim, 
         return 2;
     }
     snprintf(label, sizeof label, "sc_gen %s seed %llu %s",
-             o.grade == SC_GRADE_MEMS ? "mems" : "nav", (unsigned long long)o.seed,
+             sch_text_grade_name(o.grade), (unsigned long long)o.seed,
              gen_profile_name(o.profile));
     if (o.write_truth_path != NULL) {
         char comment[1200];

@@ -2,6 +2,7 @@
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
+#include "sch_text.h"
 #include "gen_opts.h"
 #include "gen_truth.h"
 
@@ -60,14 +61,6 @@ void gen_opts_usage(FILE *f)
         GEN_DEFAULT_SPEED, SC_SIM_MAX_UNITS);
 }
 
-static int num(const char *s, double *out)
-{
-    char *end;
-    errno = 0;
-    *out = strtod(s, &end);
-    return errno == 0 && end != s && *end == 0 ? 0 : -1;
-}
-
 static int integer(const char *s, long long *out)
 {
     char *end;
@@ -114,11 +107,7 @@ int gen_opts_parse(int argc, char **argv, gen_opts_t *o, char *err, size_t n)
         } else if (strcmp(a, "--write-truth") == 0) {
             o->write_truth_path = v;
         } else if (strcmp(a, "--grade") == 0) {
-            if (strcmp(v, "nav") == 0) {
-                o->grade = SC_GRADE_NAV;
-            } else if (strcmp(v, "mems") == 0) {
-                o->grade = SC_GRADE_MEMS;
-            } else {
+            if (sch_text_grade(v, &o->grade) != 0) {
                 snprintf(err, n, "--grade: nav or mems, not '%s'", v);
                 return -1;
             }
@@ -172,7 +161,7 @@ int gen_opts_parse(int argc, char **argv, gen_opts_t *o, char *err, size_t n)
                 o->utime0 = (int64_t)ll;
                 o->have_utime0 = 1;
             }
-        } else if (num(v, &d) != 0) {
+        } else if (sch_text_number(v, &d) != 0) {
             snprintf(err, n, "unknown option, or %s: not a number: '%s'", a, v);
             return -1;
         } else if (strcmp(a, "--speed") == 0) {

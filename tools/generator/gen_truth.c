@@ -6,72 +6,17 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include "sch_text.h"
 #include "gen_json.h"
 #include "gen_truth.h"
 
 #define MAX_FILE_BYTES (16L * 1024 * 1024)
 #define MAX_LINE 1024
 
-/* The whole file, NUL-terminated (free it); NULL with a reason in err. */
-static char *slurp(const char *path, char *err, size_t n)
-{
-    FILE *f = fopen(path, "rb");
-    char *buf = NULL;
-    size_t len = 0, cap = 0;
-    if (f == NULL) {
-        snprintf(err, n, "%s: cannot open: %s", path, strerror(errno));
-        return NULL;
-    }
-    for (;;) {
-        if (len == cap) {
-            char *t;
-            if (cap > (size_t)MAX_FILE_BYTES) {
-                snprintf(err, n, "%s: larger than %ld bytes", path, MAX_FILE_BYTES);
-                break;
-            }
-            cap = cap == 0 ? 65536 : 2 * cap;
-            t = realloc(buf, cap + 1);
-            if (t == NULL) {
-                snprintf(err, n, "%s: out of memory", path);
-                break;
-            }
-            buf = t;
-        }
-        len += fread(buf + len, 1, cap - len, f);
-        if (ferror(f)) {
-            snprintf(err, n, "%s: read error: %s", path, strerror(errno));
-            break;
-        }
-        if (feof(f)) {
-            if (memchr(buf, 0, len) != NULL) {
-                snprintf(err, n, "%s: a NUL byte: not a text file", path);
-                break;
-            }
-            buf[len] = 0;
-            fclose(f);
-            return buf;
-        }
-    }
-    free(buf);
-    fclose(f);
-    return NULL;
-}
-
-static int parse_real(const char *s, double *out)
-{
-    char *end;
-    errno = 0;
-    *out = strtod(s, &end);
-    return errno == 0 && end != s && *end == 0 && isfinite(*out) ? 0 : -1;
-}
-
 static int parse_id(const char *s, int32_t *out)
 {
-    char *end;
     long v;
-    errno = 0;
-    v = strtol(s, &end, 10);
-    if (errno != 0 || end == s || *end != 0 || v < INT32_MIN || v > INT32_MAX) {
+    if (sch_text_long(s, INT32_MIN, INT32_MAX, &v) != 0) {
         return -1;
     }
     *out = (int32_t)v;
@@ -135,34 +80,6 @@ static int unique_id(const gen_truth_file_t *t, int32_t id, const char *path, in
 
 /* ------------------------------------------------------------- text form */
 
-/* Splits a line (comment removed) into at most 3 words; the word count. */
-static int words(char *s, char *w[3])
-{
-    int k = 0;
-    char *hash = strchr(s, '#');
-    if (hash != NULL) {
-        *hash = 0;
-    }
-    for (;;) {
-        while (*s != 0 && isspace((unsigned char)*s)) {
-            s++;
-        }
-        if (*s == 0) {
-            return k;
-        }
-        if (k == 3) {
-            return 4;
-        }
-        w[k++] = s;
-        while (*s != 0 && !isspace((unsigned char)*s)) {
-            s++;
-        }
-        if (*s != 0) {
-            *s++ = 0;
-        }
-    }
-}
-
 static int read_text(char *text, const char *path, gen_truth_file_t *t, char *err, size_t n)
 {
     gen_truth_set_t *cur = NULL;
@@ -181,7 +98,7 @@ static int read_text(char *text, const char *path, gen_truth_file_t *t, char *er
             return -1;
         }
         p[len] = 0;
-        nw = words(p, w);
+        nw = sch_text_words(p, w, 3);
         p += len + (eol != NULL);
         if (nw == 0) {
             continue;
@@ -215,7 +132,7 @@ static int read_text(char *text, const char *path, gen_truth_file_t *t, char *er
         if (strcmp(w[0], "t_ref") != 0 && sc_sim_param_index(w[0]) < SC_SIM_P_ACC_BIAS) {
             return unknown_param(path, line, w[0], err, n);
         }
-        if (parse_real(w[1], &v) != 0) {
+        if (sch_text_real(w[1], &v) != 0) {
             snprintf(err, n, "%s:%d: %s: not a finite number: '%s'", path, line, w[0], w[1]);
             return -1;
         }
@@ -352,7 +269,7 @@ static int read_json(const char *text, const char *path, gen_truth_file_t *t, ch
 
 int gen_truth_read(const char *path, gen_truth_file_t *t, char *err, size_t n)
 {
-    char *text = slurp(path, err, n);
+    char *text = sch_text_slurp(path, (size_t)MAX_FILE_BYTES, err, n);
     const char *p = text;
     int rc;
     memset(t, 0, sizeof *t);

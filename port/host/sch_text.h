@@ -1,0 +1,35 @@
+/*
+ * sch_text.h - the strict parsing sc_gen and host_sim share for command-line
+ * values and the words of their text files (host_sim --config, sc_gen
+ * --truth): a value is the whole string or it is refused, and a line's
+ * comment starts at '#'. Every function returns 0 on success, -1 otherwise
+ * (the caller words the message: it knows the option or file:line).
+ */
+#ifndef SCH_TEXT_H
+#define SCH_TEXT_H
+
+#include <stddef.h>
+#include "sc_params.h"
+
+/* The whole of s as a number (strtod: "inf" and "nan" included). */
+int sch_text_number(const char *s, double *out);
+
+/* The same, and finite. */
+int sch_text_real(const char *s, double *out);
+
+/* The whole of s as a decimal integer in [lo, hi]. */
+int sch_text_long(const char *s, long lo, long hi, long *out);
+
+/* "nav" or "mems". */
+int sch_text_grade(const char *s, sc_grade_t *g);
+const char *sch_text_grade_name(sc_grade_t g);
+
+/* Cuts s at '#' and splits the rest into words in place (w[0..], at most
+ * max); returns the count, or max + 1 if there are more. */
+int sch_text_words(char *s, char **w, int max);
+
+/* The whole file, NUL-terminated (free it): NULL, with a reason in err,
+ * if it cannot be read, is larger than max_bytes or holds a NUL byte. */
+char *sch_text_slurp(const char *path, size_t max_bytes, char *err, size_t n);
+
+#endif /* SCH_TEXT_H */
