@@ -49,6 +49,11 @@ enum {
 #define SC_X_GYRO_GSENS SC_X_AFTER_LEVER /* row-major, row = gyro, 9 */
 #endif
 
+/* Sensor (row) and axis (column) of acc.gamma state SC_X_ACC_GAMMA + m,
+ * m = 0..5: the order of the enum above. */
+extern const int sc_acc_gamma_row[6];
+extern const int sc_acc_gamma_col[6];
+
 /* Number of calibration parameters (states after the attitude error). */
 #define SC_N_PARAMS (SC_N_STATES - SC_N_NAV)
 

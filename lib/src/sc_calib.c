@@ -365,7 +365,7 @@ static sc_status_t integrate(sc_calib_t *c, const int32_t dth[3], const int32_t 
         raw_v[i] = (sc_real_t)dv[i] * c->cfg.dv_lsb;
         du[i] = c->u_hat[i] - c->u_sd[i];
     }
-    #if SC_WITH_LEVER
+#if SC_WITH_LEVER
     sc_model_correction(&c->comp, raw_th, raw_v, dt, c->w_prev, cth, cv);
 #else
     sc_model_correction(&c->comp, raw_th, raw_v, dt, NULL, cth, cv);
@@ -647,6 +647,45 @@ static void turn_tilt(sc_calib_t *c, sc_real_t psi)
     }
 }
 
+/* The |f| - g component's row is the accelerometer rows projected on the
+ * measured up direction, which is off the true one by df_perp / g; against
+ * it the measurement carries -|df_perp|^2 / 2g, and while the tilt is
+ * unresolved df_perp holds the e of release_scale_products (below; the
+ * axial error of a cycle: 14 ug for the nav grade's 1.7 mg, seed 5). A constant |f| offset
+ * during a rotation is, to the model, a common scale of the axes across
+ * e and nothing else, so those scales take up -|e|^2 / 2g^2. When e is
+ * revealed (e^, accumulated in e_rev while it is being revealed) that is
+ * given back, in the mean: Gamma_ii += (|a|^2 - a_i^2) / 2g^2 for the
+ * accumulated a, incrementally. During a cycle a lies along one instrument
+ * axis; the formula's off-diagonal terms come only from e^ being mapped to
+ * the axes as they turn at a re-mount, and are left out (with them MEMS
+ * seeds 5 and 12 reach 3.2 and 3.4 sigma in acc.gamma.zy). The sum restarts
+ * once what is left unrevealed is below 1 % of it. Measured, noise-free
+ * nav, seeds 1-12, worst error without its a priori part: 0.88 -> 0.24
+ * sigma (seed 5 acc.gamma.zz 0.88 -> 0.18; docs/MODEL-NOTES.md). */
+static void release_magnitude_product(sc_calib_t *c, const sc_real_t eh[3], const sc_real_t v[3])
+{
+    const sc_real_t k = SC_R(1.0) / (SC_R(2.0) * c->cfg.gravity * c->cfg.gravity
+                                     * sc_state_info(SC_X_ACC_GAMMA)->si_per_unit);
+    sc_real_t o2 = SC_R(0.0), n2 = SC_R(0.0), left = SC_R(0.0), an[3];
+    int i, m;
+    for (i = 0; i < 3; i++) {
+        an[i] = c->e_rev[i] + eh[i];
+        o2 += c->e_rev[i] * c->e_rev[i];
+        n2 += an[i] * an[i];
+        left += v[i];
+    }
+    for (m = 0; m < 6; m++) {
+        i = sc_acc_gamma_row[m];
+        if (i == sc_acc_gamma_col[m] && estimated(c, SC_X_ACC_GAMMA + m) != 0) {
+            c->x[SC_X_ACC_GAMMA + m] += ((n2 - an[i] * an[i]) - (o2 - c->e_rev[i] * c->e_rev[i])) * k;
+        }
+    }
+    for (i = 0; i < 3; i++) {
+        c->e_rev[i] = left < SC_R(0.01) * n2 ? SC_R(0.0) : an[i];
+    }
+}
+
 /* The scale columns are built on the specific force the computed frame
  * implies, g C'^T e3 (integrate), which is off by its tilt error:
  * e = g C'^T (x x e3), instrument axes. The model leaves out the residual
@@ -666,50 +705,12 @@ static void turn_tilt(sc_calib_t *c, sc_real_t psi)
  * MEMS, 12 seeds, worst error 7.6 -> 2.95 sigma; the shear alone 2.99, the
  * variance alone 4.1). The nav grade's terms are smaller but so are its
  * bias sigmas (golden seed 5: acc.bias.z error 1.63 -> 0.81 ug, sigma 1.09
- * -> 1.14 ug). Cost: about 2 x 6 rank-one and shear operations on the
- * leading 14 states per cycle. */
-/* The |f| - g component's row is the accelerometer rows projected on the
- * measured up direction, which is off the true one by df_perp / g; against
- * it the measurement carries -|df_perp|^2 / 2g, and while the tilt is
- * unresolved df_perp holds the e of release_scale_products below (the axial error of a
- * cycle: 14 ug for the nav grade's 1.7 mg, seed 5). A constant |f| offset
- * during a rotation is, to the model, a common scale of the axes across
- * e and nothing else, so those scales take up -|e|^2 / 2g^2. When e is
- * revealed (e^, accumulated in e_rev while it is being revealed) that is
- * given back, in the mean: Gamma_ii += (|a|^2 - a_i^2) / 2g^2 for the
- * accumulated a, incrementally. During a cycle a lies along one instrument
- * axis; the formula's off-diagonal terms come only from e^ being mapped to
- * the axes as they turn at a re-mount, and are left out (with them MEMS
- * seeds 5 and 12 reach 3.2 and 3.4 sigma in acc.gamma.zy). The sum restarts
- * once what is left unrevealed is below 1 % of it. Measured, noise-free
- * nav, seeds 1-12, worst error without its a priori part: 0.88 -> 0.24
- * sigma (seed 5 acc.gamma.zz 0.88 -> 0.18; docs/MODEL-NOTES.md). */
-static void release_magnitude_product(sc_calib_t *c, const sc_real_t eh[3], const sc_real_t v[3])
+ * -> 1.14 ug). Cost, with release_magnitude_product (called from here, on
+ * the same revealed e): 4,100 instructions per filter cycle on the
+ * Cortex-M4F (make target-bench: 76,553 -> 80,601). Not inlined: its frame
+ * would sit on sc_step's deepest path (to the Bierman update). */
+static SC_NOINLINE void release_scale_products(sc_calib_t *c, const sc_real_t dx[2])
 {
-    const sc_real_t k = SC_R(1.0) / (SC_R(2.0) * c->cfg.gravity * c->cfg.gravity
-                                     * sc_state_info(SC_X_ACC_GAMMA)->si_per_unit);
-    static const int diag[3] = {0, 2, 5}; /* acc.gamma.xx, yy, zz */
-    sc_real_t o2 = SC_R(0.0), n2 = SC_R(0.0), left = SC_R(0.0), an[3];
-    int i;
-    for (i = 0; i < 3; i++) {
-        an[i] = c->e_rev[i] + eh[i];
-        o2 += c->e_rev[i] * c->e_rev[i];
-        n2 += an[i] * an[i];
-        left += v[i];
-    }
-    for (i = 0; i < 3; i++) {
-        const int m = SC_X_ACC_GAMMA + diag[i];
-        if (estimated(c, m) != 0) {
-            c->x[m] += ((n2 - an[i] * an[i]) - (o2 - c->e_rev[i] * c->e_rev[i])) * k;
-        }
-        c->e_rev[i] = left < SC_R(0.01) * n2 ? SC_R(0.0) : an[i];
-    }
-}
-
-static void release_scale_products(sc_calib_t *c, const sc_real_t dx[2])
-{
-    static const int gam_r[6] = {0, 1, 1, 2, 2, 2};
-    static const int gam_c[6] = {0, 0, 1, 0, 1, 2};
     const sc_model_acc_t *const a = &c->acc_latched;
     const sc_real_t gm = c->cfg.gravity * MRAD; /* m/s^2 per mrad of tilt */
     const sc_real_t kg = sc_state_info(SC_X_ACC_GAMMA)->si_per_unit
@@ -729,7 +730,7 @@ static void release_scale_products(sc_calib_t *c, const sc_real_t dx[2])
                           + c1 * c1 * (Pt[0] + x0 * x0));
     }
     for (m = 0; m < 6; m++) {
-        const int r = SC_X_ACC_BIAS + gam_r[m], k = SC_X_ACC_GAMMA + m, j = gam_c[m];
+        const int r = SC_X_ACC_BIAS + sc_acc_gamma_row[m], k = SC_X_ACC_GAMMA + m, j = sc_acc_gamma_col[m];
         const sc_real_t drop = c->e_unres[j] - v[j];
         sc_real_t pg;
         if (!estimated(c, r) || !estimated(c, k)) {
@@ -739,7 +740,7 @@ static void release_scale_products(sc_calib_t *c, const sc_real_t dx[2])
             c->cnt.numeric_errors++;
         }
         if (drop > SC_R(0.0) && sc_ud_variance(&c->ud, k, &pg) == SC_OK) {
-            q[gam_r[m]] += (pg + c->x[k] * c->x[k]) * kg * kg * drop;
+            q[sc_acc_gamma_row[m]] += (pg + c->x[k] * c->x[k]) * kg * kg * drop;
         }
     }
     release_magnitude_product(c, eh, v);
@@ -758,7 +759,7 @@ sc_status_t sc_step(sc_calib_t *c)
 {
     sc_model_env_t env;
     sc_model_rows_t *o;
-    sc_real_t xa[3], x_applied[NS], xt[2];
+    sc_real_t xa[3], x_applied[NS], dx[2];
     sc_real_t r_mag = SC_R(0.0);
     sc_status_t st;
     int i, k, nmeas;
@@ -857,8 +858,8 @@ sc_status_t sc_step(sc_calib_t *c)
          * no_temperature), so no estimate is taken from it */
         nmeas = 0;
     }
-    xt[0] = c->x[SC_X_ATT];
-    xt[1] = c->x[SC_X_ATT + 1];
+    dx[0] = c->x[SC_X_ATT];
+    dx[1] = c->x[SC_X_ATT + 1];
     for (i = 0; i < nmeas; i++) {
         sc_real_t nu = SC_R(0.0), s = SC_R(1.0);
         st = sc_ud_bierman_update(&c->ud, c->x, &o->H[i * NS], o->z[i],
@@ -884,8 +885,8 @@ sc_status_t sc_step(sc_calib_t *c)
             }
         }
     }
-    xt[0] = c->x[SC_X_ATT] - xt[0]; /* what this cycle's updates moved the tilt */
-    xt[1] = c->x[SC_X_ATT + 1] - xt[1];
+    dx[0] = c->x[SC_X_ATT] - dx[0]; /* what this cycle's updates moved the tilt */
+    dx[1] = c->x[SC_X_ATT + 1] - dx[1];
     /* now relative to what was applied at the latch */
     for (i = 0; i < NS; i++) {
         if (i >= 3 || c->att_applied) {
@@ -893,7 +894,7 @@ sc_status_t sc_step(sc_calib_t *c)
         }
     }
     if (nmeas > 0) {
-        release_scale_products(c, xt);
+        release_scale_products(c, dx);
     }
     if (c->att_applied != 0 && x_applied[SC_X_ATT + 2] != SC_R(0.0)) {
         turn_tilt(c, x_applied[SC_X_ATT + 2] * MRAD);

@@ -51,8 +51,6 @@ static sc_status_t inv_i_plus(const sc_real_t A[9], sc_real_t out[9])
 sc_status_t sc_model_comp(const sc_real_t p[SC_N_STATES], const sc_model_temps_t *t,
                           sc_comp_t *out)
 {
-    static const int gam_r[6] = {0, 1, 1, 2, 2, 2};
-    static const int gam_c[6] = {0, 0, 1, 0, 1, 2};
     sc_real_t Ag[9], Aa[9];
     sc_status_t st;
     int i;
@@ -69,7 +67,7 @@ sc_status_t sc_model_comp(const sc_real_t p[SC_N_STATES], const sc_model_temps_t
         Aa[i] = SC_R(0.0);
     }
     for (i = 0; i < 6; i++) {
-        Aa[3 * gam_r[i] + gam_c[i]] = p[SC_X_ACC_GAMMA + i] * si(SC_X_ACC_GAMMA + i);
+        Aa[3 * sc_acc_gamma_row[i] + sc_acc_gamma_col[i]] = p[SC_X_ACC_GAMMA + i] * si(SC_X_ACC_GAMMA + i);
     }
     for (i = 0; i < 3; i++) {
         Ag[4 * i] += p[SC_X_GYRO_SCALE_TC + i] * si(SC_X_GYRO_SCALE_TC + i) * t->dT_g[i];
@@ -370,8 +368,6 @@ sc_status_t sc_model_build(const sc_model_acc_t *a, const sc_comp_t *c,
                            const sc_model_temps_t *t, const sc_model_env_t *env,
                            const sc_real_t dv_ref[3], sc_model_rows_t *o)
 {
-    static const int gam_r[6] = {0, 1, 1, 2, 2, 2};
-    static const int gam_c[6] = {0, 0, 1, 0, 1, 2};
     const sc_real_t mg = si(SC_X_ACC_BIAS);
     sc_real_t T, g_mg_per_rad, col[3], colt[3], bcol[3][3], bcolt[3][3], acol[3];
     int i, j, r;
@@ -457,7 +453,7 @@ sc_status_t sc_model_build(const sc_model_acc_t *a, const sc_comp_t *c,
         }
     }
     for (i = 0; i < 6; i++) {
-        const int ri = gam_r[i], cj = gam_c[i];
+        const int ri = sc_acc_gamma_row[i], cj = sc_acc_gamma_col[i];
         through_m(a->A1, c->Ma, ri, cj, acol);
         for (r = 0; r < 3; r++) {
             o->H[r * NS + SC_X_ACC_GAMMA + i] = acol[r] / T * si(SC_X_ACC_GAMMA + i) / mg;

@@ -19,6 +19,9 @@
     {grp ".z", (s), (e), (f), {(n), (m)}}
 
 /* Attitude sigmas are placeholders: alignment sets the real ones. */
+const int sc_acc_gamma_row[6] = {0, 1, 1, 2, 2, 2};
+const int sc_acc_gamma_col[6] = {0, 0, 1, 0, 1, 2};
+
 static const sc_state_info_t k_states[SC_N_STATES] = {
     ROW3("att", "rad", "mrad", MRAD, SC_R(1.0), SC_R(10.0)),
     /* horizontal Earth rate in the computed frame: a priori the whole
