@@ -858,6 +858,42 @@ static void test_add_diag_matches_rank1_with_unit_vector(void **state)
     printf("    add_diag vs P + q e_k e_k': max rel P error %.1e (tol %.0e)\n", worst, TOL_P);
 }
 
+/* sc_ud_cov_leading against the dense P for k = 1, 2 at every size;
+ * k = 3 refused. */
+static void test_cov_leading_matches_dense(void **state)
+{
+    static double P0[NM * NM];
+    double worst = 0.0;
+    ref_rng_t g;
+    int n, k, i, j;
+    (void)state;
+    ref_rng_seed(&g, 404);
+    for (n = 1; n <= NM; n++) {
+        sc_ud_t a;
+        sc_real_t L[4];
+        random_factor(&g, n, 1e6, &a, P0);
+        for (k = 1; k <= 2 && k <= n; k++) {
+            assert_int_equal(sc_ud_cov_leading(&a, k, L), SC_OK);
+            for (i = 0; i < k; i++) {
+                for (j = 0; j < k; j++) {
+                    const double ref = P0[i * n + j];
+                    const double e = fabs((double)L[i * k + j] - ref)
+                                     / sqrt(P0[i * n + i] * P0[j * n + j]);
+                    if (e > worst) {
+                        worst = e;
+                    }
+                    assert_true(e < TOL_P);
+                }
+            }
+        }
+        assert_int_equal(sc_ud_cov_leading(&a, 3, L), SC_E_DIM);
+        assert_int_equal(sc_ud_cov_leading(&a, 0, L), SC_E_DIM);
+        assert_int_equal(sc_ud_cov_leading(NULL, 1, L), SC_E_ARG);
+    }
+    printf("    cov_leading vs P(0:k, 0:k): max error %.1e of sqrt(P_ii P_jj) (tol %.0e)\n",
+           worst, TOL_P);
+}
+
 /* sc_ud_shear: state i := state i + k state m is P := T P T^T with
  * T = I + k e_i e_m^T and x := T x, against the dense product, for every
  * pair i < m; sc_ud_variance against the diagonal of P; bad arguments
@@ -1711,6 +1747,7 @@ int main(void)
         cmocka_unit_test(test_rank1_matches_dense_sum),
         cmocka_unit_test(test_add_diag_matches_rank1_with_unit_vector),
         cmocka_unit_test(test_shear_and_variance_match_dense),
+        cmocka_unit_test(test_cov_leading_matches_dense),
         cmocka_unit_test(test_reset_leading_gives_fresh_uncorrelated_leading_states),
         cmocka_unit_test(test_transform_leading_matches_dense_product),
         cmocka_unit_test(test_float32_stress_ud_stays_posdef_where_conventional_fails),

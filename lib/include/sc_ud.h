@@ -293,8 +293,9 @@ sc_status_t sc_ud_reset_leading(sc_ud_t *ud, int k, const sc_real_t *var);
 
 /*
  * sc_ud_cov_leading: the leading k x k block of P (row-major into P,
- * k*k reals), for diagnostics and second-order terms of a few states.
- * Errors: SC_E_ARG (NULL), SC_E_DIM (k outside 1..n). Cost: k^2 n / 2.
+ * k*k reals), k = 1 or 2: the tilt states' covariance that the filter's
+ * second-order terms need. Errors: SC_E_ARG (NULL), SC_E_DIM (k outside
+ * 1..min(2, n)). Cost: 3 n multiply-adds.
  */
 sc_status_t sc_ud_cov_leading(const sc_ud_t *ud, int k, sc_real_t *P);
 

@@ -707,7 +707,7 @@ static void release_magnitude_product(sc_calib_t *c, const sc_real_t eh[3], cons
  * bias sigmas (golden seed 5: acc.bias.z error 1.63 -> 0.81 ug, sigma 1.09
  * -> 1.14 ug). Cost, with release_magnitude_product (called from here, on
  * the same revealed e): 4,100 instructions per filter cycle on the
- * Cortex-M4F (make target-bench: 76,553 -> 80,601). Not inlined: its frame
+ * Cortex-M4F (make target-bench: 76,553 -> 80,602). Not inlined: its frame
  * would sit on sc_step's deepest path (to the Bierman update). */
 static SC_NOINLINE void release_scale_products(sc_calib_t *c, const sc_real_t dx[2])
 {

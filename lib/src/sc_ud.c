@@ -876,53 +876,39 @@ SC_COLD sc_status_t sc_ud_reset_leading(sc_ud_t *ud, int k, const sc_real_t *var
 
 sc_status_t sc_ud_cov_leading(const sc_ud_t *ud, int k, sc_real_t *P)
 {
-    int i, j, m;
+    sc_real_t s00, s01 = SC_R(0.0), s11 = SC_R(0.0);
+    int m, base;
     if (ud == NULL || P == NULL) {
         return SC_E_ARG;
     }
-    if (ud->n < 1 || ud->n > SC_UD_NMAX || k < 1 || k > ud->n) {
+    if (ud->n < 1 || ud->n > SC_UD_NMAX || k < 1 || k > 2 || k > ud->n) {
         return SC_E_DIM;
     }
     /* P(i, j) = sum_{m >= max(i, j)} U(i, m) U(j, m) D(m), U(i, i) = 1,
-     * column by column (the same order of the sums as term by term) */
-    if (k == 2) {
-        /* the filter's case, once or twice per cycle */
-        sc_real_t s00 = ud->d[0], s01 = SC_R(0.0), s11 = ud->d[1];
+     * for i, j < 2: rows 0 and 1 of U are the first two elements of every
+     * column from the second on */
+    s00 = ud->d[0];
+    if (ud->n >= 2) {
         const sc_real_t u01 = ud->u[SC_UD_IDX(0, 1)];
-        int base = SC_UD_IDX(0, 2); /* column m starts here */
         s00 += u01 * u01 * ud->d[1];
         s01 += u01 * ud->d[1];
-        for (m = 2; m < ud->n; m++) {
-            const sc_real_t a = ud->u[base], b = ud->u[base + 1], dm = ud->d[m];
-            s00 += a * a * dm;
-            s01 += a * b * dm;
-            s11 += b * b * dm;
-            base += m;
-        }
+        s11 += ud->d[1];
+    }
+    base = SC_UD_IDX(0, 2); /* column m starts here */
+    for (m = 2; m < ud->n; m++) {
+        const sc_real_t a = ud->u[base], b = ud->u[base + 1], dm = ud->d[m];
+        s00 += a * a * dm;
+        s01 += a * b * dm;
+        s11 += b * b * dm;
+        base += m;
+    }
+    if (k == 1) {
+        P[0] = s00;
+    } else {
         P[0] = s00;
         P[1] = s01;
         P[2] = s01;
         P[3] = s11;
-        return SC_OK;
-    }
-    for (i = 0; i < k * k; i++) {
-        P[i] = SC_R(0.0);
-    }
-    for (m = 0; m < ud->n; m++) {
-        const sc_real_t *const col = COL(ud->u, m);
-        const sc_real_t dm = ud->d[m];
-        for (i = 0; i < k && i <= m; i++) {
-            const sc_real_t ui = i == m ? SC_R(1.0) : col[i];
-            for (j = i; j < k && j <= m; j++) {
-                const sc_real_t uj = j == m ? SC_R(1.0) : col[j];
-                P[i * k + j] += ui * uj * dm;
-            }
-        }
-    }
-    for (i = 0; i < k; i++) {
-        for (j = i + 1; j < k; j++) {
-            P[j * k + i] = P[i * k + j];
-        }
     }
     return SC_OK;
 }
