@@ -42,6 +42,10 @@ LDFLAGS_COMMON := $(SANFLAGS)
 
 LIB_SRC := $(wildcard lib/src/*.c)
 LIB_OBJ := $(patsubst lib/src/%.c,$(BUILD)/lib/%.o,$(LIB_SRC))
+# The dense reference operations the tests and tools verify against
+# (lib/ref): in the host library, never in the firmware's.
+REF_SRC := $(wildcard lib/ref/*.c)
+REF_OBJ := $(patsubst lib/ref/%.c,$(BUILD)/ref/%.o,$(REF_SRC))
 LIB_A := $(BUILD)/libselfcal.a
 
 # The truth simulator (tools/sim, double precision) is shared by the tests,
@@ -53,6 +57,13 @@ TEST_SUPPORT_OBJ := $(patsubst tests/support/%.c,$(BUILD)/tests/support/%.o,$(TE
 TEST_SRC := $(wildcard tests/test_*.c)
 TEST_BIN := $(patsubst tests/%.c,$(BUILD)/tests/%,$(TEST_SRC))
 
+# What a firmware includes: the API, its options and types, the result
+# store, and the port it implements. The other headers in lib/include are
+# the library's parts (and sc_instance.h, the inspection header of the
+# verification tools): not installed.
+PUBLIC_HEADERS := lib/include/sc_calib.h lib/include/sc_config.h lib/include/sc_types.h \
+                  lib/include/sc_store.h port/sc_port.h
+
 BENCH_SRC := $(wildcard bench/bench_*.c)
 BENCH_BIN := $(patsubst bench/%.c,$(BUILD)/bench/%,$(BENCH_SRC))
 
@@ -62,10 +73,13 @@ all: lib tests
 
 lib: $(LIB_A)
 
-$(BUILD)/lib/%.o: lib/src/%.c $(wildcard lib/include/*.h) | $(BUILD)/lib
+$(BUILD)/lib/%.o: lib/src/%.c $(wildcard lib/include/*.h) $(wildcard lib/src/*.h) | $(BUILD)/lib
 	$(CC) $(CPPFLAGS_LIB) $(STRICT) $(CFLAGS_COMMON) -c $< -o $@
 
-$(LIB_A): $(LIB_OBJ)
+$(BUILD)/ref/%.o: lib/ref/%.c $(wildcard lib/include/*.h) $(wildcard lib/src/*.h) | $(BUILD)/ref
+	$(CC) $(CPPFLAGS_LIB) -Ilib/src $(STRICT) $(CFLAGS_COMMON) -c $< -o $@
+
+$(LIB_A): $(LIB_OBJ) $(REF_OBJ)
 	rm -f $@
 	$(AR) rcs $@ $^
 
@@ -83,10 +97,19 @@ $(BUILD)/bench/%: bench/%.c $(TEST_SUPPORT_OBJ) $(LIB_A) | $(BUILD)/bench
 	$(CC) $(CPPFLAGS_LIB) -Itests/support -Itools/sim $(RELAXED) $(CFLAGS_COMMON) $< $(TEST_SUPPORT_OBJ) $(LIB_A) \
 	    $(LDFLAGS_COMMON) -lm -o $@
 
-$(BUILD)/lib $(BUILD)/tests/support $(BUILD)/bench $(BUILD)/sim:
+$(BUILD)/lib $(BUILD)/ref $(BUILD)/tests/support $(BUILD)/bench $(BUILD)/sim:
 	mkdir -p $@
 
-tests: $(TEST_BIN)
+tests: $(TEST_BIN) $(BUILD)/tests/test_public_api
+
+# The firmware's view: the public headers alone in a directory of their own.
+$(BUILD)/public/.stamp: $(PUBLIC_HEADERS)
+	rm -rf $(BUILD)/public && mkdir -p $(BUILD)/public
+	cp $(PUBLIC_HEADERS) $(BUILD)/public/
+	touch $@
+$(BUILD)/tests/test_public_api: tests/public/test_public_api.c $(BUILD)/public/.stamp $(LIB_A) | $(BUILD)/tests/support
+	$(CC) -I$(BUILD)/public $(REAL_DEF) $(EXTRA_DEFS) $(RELAXED) $(CFLAGS_COMMON) $< $(LIB_A) \
+	    $(LDFLAGS_COMMON) -lcmocka -lm -o $@
 
 prereqs:
 	@bash scripts/prereqs.sh
@@ -94,7 +117,7 @@ prereqs:
 # Every suite runs; the last line is "N passed, N failed" over all suites.
 test: prereqs
 	@$(MAKE) --no-print-directory tests $(EXTRA_TEST_BIN)
-	@bash scripts/run_tests.sh $(TEST_BIN) $(EXTRA_TEST_BIN)
+	@bash scripts/run_tests.sh $(TEST_BIN) $(BUILD)/tests/test_public_api $(EXTRA_TEST_BIN)
 
 bench: prereqs
 	@$(MAKE) --no-print-directory SC_REAL=$(SC_REAL) $(BENCH_BIN)
@@ -147,7 +170,7 @@ include port/cortex-m4/target.mk
 
 install: lib
 	install -d $(DESTDIR)$(PREFIX)/include/selfcal $(DESTDIR)$(PREFIX)/lib/pkgconfig
-	install -m 644 lib/include/*.h $(DESTDIR)$(PREFIX)/include/selfcal/
+	install -m 644 $(PUBLIC_HEADERS) $(DESTDIR)$(PREFIX)/include/selfcal/
 	install -m 644 $(LIB_A) $(DESTDIR)$(PREFIX)/lib/
 	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@REALDEF@|$(REAL_DEF)|' lib/selfcal.pc.in \
 	    > $(DESTDIR)$(PREFIX)/lib/pkgconfig/selfcal.pc

@@ -10,7 +10,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include "sc_calib.h"
+#include "sc_instance.h" /* the inspection header: looks inside sc_calib_t */
 #include "sc_sim.h"
 
 #if defined(__has_include)
@@ -52,7 +52,7 @@ static int setup(void)
         }
         if (ev.imu.t > 200.0) {
             /* the next sample either stays inside the interval or closes it */
-            const int64_t left = cal.interval_start_us + cal.cfg.filter_period_us - ev.imu.utime;
+            const int64_t left = sc_inspect(&cal)->interval_start_us + sc_inspect(&cal)->cfg.filter_period_us - ev.imu.utime;
             if (!have_mid && left > 20000 && !sc_pending(&cal)) {
                 snap_mid = cal;
                 s_mid = ev.imu;

@@ -25,7 +25,7 @@
  *   Command line: bench_target_O2.elf [DIR [K]] (default build/target 50).
  */
 #include <string.h>
-#include "sc_calib.h"
+#include "sc_instance.h" /* the inspection header: looks inside sc_calib_t */
 #include "sc_ud.h"
 #include "../tests/target/e2e_format.h"
 
@@ -155,12 +155,12 @@ static int setup_calib(const char *dir)
         return -1;
     }
     while (have != 15 && source_next(&r)) {
-        const int late = t0 >= 0 && r.utime - t0 >= SNAP_AFTER_US && cal.phase == SC_PHASE_RUNNING;
+        const int late = t0 >= 0 && r.utime - t0 >= SNAP_AFTER_US && sc_inspect(&cal)->phase == SC_PHASE_RUNNING;
         if (t0 < 0) {
             t0 = r.utime;
         }
         if (r.type == E2E_IMU) {
-            const int64_t left = cal.interval_start_us + cal.cfg.filter_period_us - r.utime;
+            const int64_t left = sc_inspect(&cal)->interval_start_us + sc_inspect(&cal)->cfg.filter_period_us - r.utime;
             if (late && !(have & 1) && left > 20000 && !sc_pending(&cal)) {
                 snap_mid = cal;
                 rec_mid = r;
@@ -284,9 +284,9 @@ static int k_temperature(void)
 
 static int k_filter_cycle(void)
 {
-    const uint32_t before = cal.cnt.cycles;
+    const uint32_t before = sc_inspect(&cal)->cnt.cycles;
     const int st = sc_step(&cal);
-    return st != SC_OK ? st : cal.cnt.cycles == before + 1u ? SC_OK : -100;
+    return st != SC_OK ? st : sc_inspect(&cal)->cnt.cycles == before + 1u ? SC_OK : -100;
 }
 
 static int k_thornton(void)

@@ -16,7 +16,7 @@
  */
 #include <math.h>
 #include "fuzz_common.h"
-#include "sc_calib.h"
+#include "sc_instance.h" /* the inspection header: looks inside sc_calib_t */
 
 #ifndef FUZZ_ENTRY
 #define FUZZ_ENTRY LLVMFuzzerTestOneInput

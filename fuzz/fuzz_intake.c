@@ -12,7 +12,7 @@
  */
 #include <math.h>
 #include "fuzz_common.h"
-#include "sc_calib.h"
+#include "sc_instance.h" /* the inspection header: looks inside sc_calib_t */
 
 #ifndef FUZZ_ENTRY
 #define FUZZ_ENTRY LLVMFuzzerTestOneInput
@@ -45,12 +45,12 @@ static void check_health(const sc_calib_t *c)
     sc_real_t var[SC_UD_NMAX];
     int i;
     FUZZ_CHECK(sc_get_result(c, &r) == SC_OK);
-    FUZZ_CHECK(c->ud.n == SC_N_STATES);
-    FUZZ_CHECK(sc_ud_variances(&c->ud, var) == SC_OK);
-    for (i = 0; i < c->ud.n; i++) {
-        FUZZ_CHECK(isfinite((double)c->ud.d[i]) && c->ud.d[i] > (sc_real_t)0);
+    FUZZ_CHECK(sc_inspect(c)->ud.n == SC_N_STATES);
+    FUZZ_CHECK(sc_ud_variances(&sc_inspect(c)->ud, var) == SC_OK);
+    for (i = 0; i < sc_inspect(c)->ud.n; i++) {
+        FUZZ_CHECK(isfinite((double)sc_inspect(c)->ud.d[i]) && sc_inspect(c)->ud.d[i] > (sc_real_t)0);
         FUZZ_CHECK(isfinite((double)var[i]) && var[i] > (sc_real_t)0);
-        FUZZ_CHECK(isfinite((double)c->p[i]) && isfinite((double)c->x[i]));
+        FUZZ_CHECK(isfinite((double)sc_inspect(c)->p[i]) && isfinite((double)sc_inspect(c)->x[i]));
     }
     for (i = 0; i < SC_N_PARAMS; i++) {
         FUZZ_CHECK(isfinite((double)r.value[i]));

@@ -46,6 +46,17 @@ static void setup_run(sc_grade_t grade, int ideal, uint64_t seed, sc_sim_config_
  * second-order terms seed 5 was 1.09); raw at most 0.65 of its bound
  * (seed 11). The temperature sensor is configured noise-free too
  * (run_sim), which sets the rate estimator's lag to 1.9 s instead of 4 s. */
+/* The opaque sc_calib_t holds the instance, with at most 16 bytes to spare
+ * (its size formula in sc_calib.h follows the instance's layout). */
+static void test_opaque_size_holds_the_instance_tightly(void **state)
+{
+    (void)state;
+    printf("    sizeof(sc_calib_t) %zu, instance %zu\n", sizeof(sc_calib_t), sizeof(sc_instance_t));
+    assert_true(sizeof(sc_instance_t) <= sizeof(sc_calib_t));
+    assert_true(sizeof(sc_calib_t) - sizeof(sc_instance_t) <= 16);
+    assert_int_equal(sc_calib_sizeof(), sizeof(sc_calib_t));
+}
+
 static void test_noise_free_nav_errors_within_sigma(void **state)
 {
     uint64_t seed;
@@ -371,10 +382,10 @@ static void test_checkpoint_corrupted_or_truncated_is_refused(void **state)
     assert_int_equal(((uint8_t *)&c2)[100], 0x5A);
     assert_int_equal(sc_checkpoint_load(&c2, buf, n), SC_OK);
     /* intact (CRC right) but unhealthy: a non-positive D is refused */
-    c1.ud.d[3] = (sc_real_t)-1.0;
+    sc_inspect_mut(&c1)->ud.d[3] = (sc_real_t)-1.0;
     assert_int_equal(sc_checkpoint_save(&c1, buf, n, &len), SC_OK);
     assert_int_equal(sc_checkpoint_load(&c2, buf, n), SC_E_FORMAT);
-    c1.ud.d[3] = (sc_real_t)NAN;
+    sc_inspect_mut(&c1)->ud.d[3] = (sc_real_t)NAN;
     assert_int_equal(sc_checkpoint_save(&c1, buf, n, &len), SC_OK);
     assert_int_equal(sc_checkpoint_load(&c2, buf, n), SC_E_FORMAT);
     free(buf);
@@ -569,6 +580,7 @@ static void test_float_and_double_agree_with_golden(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_opaque_size_holds_the_instance_tightly),
         cmocka_unit_test(test_noise_free_nav_errors_within_sigma),
         cmocka_unit_test(test_noisy_nav_errors_consistent_with_sigmas),
         cmocka_unit_test(test_noisy_mems_errors_consistent_with_sigmas),

@@ -13,6 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "sc_store.h"
+#include "sc_instance.h"
 
 /* ------------------------------------------------------------ fake device */
 
@@ -605,7 +606,7 @@ static void test_result_roundtrip(void **state)
     assert_int_equal(r.layout, SC_STORE_RESULT_LAYOUT);
     for (i = 0; i < SC_N_STATES; i++) {
         assert_true(r.sigma[i] > 0);
-        assert_true(i < SC_N_NAV || r.coeffs.p[i] == c.p[i]);
+        assert_true(i < SC_N_NAV || r.coeffs.p[i] == sc_inspect(&c)->p[i]);
     }
     assert_int_equal(sc_store_save_result(&cfg, &r), SC_OK);
     memset(&back, 0, sizeof back);

@@ -1,7 +1,7 @@
 /*
  * sc_calib.h - the public API of selfcal: calibrate an IMU on a rough
  * single-axis turntable with a horizontal axis, using no turntable data, in
- * one run while its temperature changes (MODEL.md).
+ * one run while its temperature changes (docs/MODEL.md).
  *
  * Use (one sc_calib_t per unit, caller-allocated, no heap, no globals):
  *
@@ -19,16 +19,16 @@
  *     // at the end (or at any time):
  *     sc_get_result(&cal, &result);           // estimates, sigmas, counters
  *
- * Timing (instructions, Cortex-M4F float32 -O2 under QEMU, 41 states;
- * `make target-bench` reprints them): sc_push_imu does intake, compensation,
- * strapdown and the model's sums, about 1,450 per sample; the sample that
- * closes an interval (every filter_period_us) also latches it and applies
- * the feedback, about 11,700; a sample after a short gap bridges up to
- * max_bridge (5) missing samples, so at most about 6x that. sc_step does the
- * filter cycle (rows, structured time update, three measurement updates,
- * health checks), about 75,000 (66,000 at -Os). sc_push_temperature about 900. If the caller is late and the latch is still
- * full when the next interval would close, the open interval simply grows
- * (no data is lost; the late cycle is counted).
+ * Cost (measured values: bench/baseline.txt, `make bench`): sc_push_imu
+ * does intake, compensation, strapdown and the model's sums, O(1) per
+ * sample; the sample that closes an interval (every filter_period_us) also
+ * latches it and applies the feedback, O(n); a sample after a short gap
+ * bridges up to max_bridge missing samples, each costing one sample.
+ * sc_step runs the filter cycle (rows, structured time update, three
+ * scalar updates, releases, health): O(n^2), n = SC_N_STATES.
+ * sc_push_temperature is O(1). If the caller is late and the latch is
+ * still full when the next interval would close, the open interval simply
+ * grows (no data is lost; the late cycle is counted).
  *
  * One execution context per instance: sc_push_imu and sc_step both modify
  * it (the closing sample latches and applies feedback, a bridged gap
@@ -45,23 +45,11 @@
 
 #include <stdbool.h>
 #include "sc_types.h"
-#include "sc_params.h"
-#include "sc_ud.h"
-#include "sc_model.h"
-#include "sc_align.h"
-#include "sc_thermal.h"
-#include "sc_strapdown.h"
 
-/* status bits of an IMU sample (INTERFACES.md imu_raw_t.status) */
+/* status bits of an IMU sample (docs/INTERFACES.md imu_raw_t.status) */
 #define SC_IMU_GYRO_SAT 0x1u
 #define SC_IMU_ACC_SAT 0x2u
 #define SC_IMU_FAULT 0x4u
-
-/* Largest sc_config_t.max_bridge: bridging is done inside one sc_push_imu,
- * so it bounds that call's work (each bridged sample costs one sample). */
-#ifndef SC_MAX_BRIDGE
-#define SC_MAX_BRIDGE 50
-#endif
 
 /* Parameter groups (bit mask of sc_config_t.groups). A group that is not
  * estimated is held at its configured value (zero by default). */
@@ -79,7 +67,7 @@
 #define SC_GROUP_ALL 0x7FFu
 
 typedef struct {
-    sc_grade_t grade;           /* nominal a priori model (MODEL.md) */
+    sc_grade_t grade;           /* nominal a priori model (docs/MODEL.md) */
     /* the sensor stream (imu_config_t) */
     sc_real_t sample_rate_hz;   /* nominal IMU rate (default 100) */
     sc_real_t dtheta_lsb;       /* rad per count, high part */
@@ -92,7 +80,7 @@ typedef struct {
     /* the filter */
     int32_t filter_period_us;   /* default 100000 (10 Hz) */
     uint32_t groups;            /* estimated groups (default SC_GROUP_ALL) */
-    sc_real_t sigma0[SC_N_STATES]; /* a priori sigmas, internal units (sc_params.h) */
+    sc_real_t sigma0[SC_N_STATES]; /* a priori sigmas, internal units (sc_state_info) */
     sc_real_t p0[SC_N_STATES];  /* a priori values (e.g. a previous result), internal */
     sc_real_t gyro_arw;         /* rad/sqrt(s) */
     sc_real_t acc_vrw;          /* (m/s)/sqrt(s) */
@@ -106,8 +94,16 @@ typedef struct {
 } sc_config_t;
 
 /* Fills cfg with the defaults of a grade (sample rate 100 Hz, LSBs of
- * MODEL.md, latitude 55.75 deg, g 9.8155). */
+ * docs/MODEL.md, latitude 55.75 deg, g 9.8155). */
 sc_status_t sc_config_default(sc_config_t *cfg, sc_grade_t grade);
+
+/* The one validation of a configuration, used by sc_init and by
+ * sc_checkpoint_load for the configuration it restores: SC_OK, or SC_E_ARG
+ * for anything the filter could not run with (a rate, LSB, gravity,
+ * latitude, period, time, noise density, gate, a priori sigma or value,
+ * reference temperature or thermal setting out of its documented range or
+ * not finite). */
+sc_status_t sc_config_check(const sc_config_t *cfg);
 
 /* What was rejected and why; nothing is silently lost. */
 typedef struct {
@@ -142,12 +138,20 @@ typedef enum {
                                    times: the model does not fit this unit (wrong
                                    grade or noise densities, a sensor fault); do
                                    not use the result */
-    SC_HEALTH_INCONSISTENT = 3  /* the innovations were biased at some time
+    SC_HEALTH_INCONSISTENT = 3, /* the innovations were biased at some time
                                    (counters.innov_biased): something the model
                                    does not have happened (a bias jump, a
                                    disturbance, a linearisation that broke down);
                                    the estimates may be off by more than their
                                    sigmas: check before using the result */
+    SC_HEALTH_NOT_STARTED = 4,  /* no filter cycle ran (never at rest long enough
+                                   to align, or no data): nothing was learned */
+    SC_HEALTH_NO_MEASUREMENT = 5, /* cycles ran but no measurement was used (all
+                                   gated out, deferred or without temperature):
+                                   nothing was learned */
+    SC_HEALTH_NUMERIC_ERROR = 6 /* a filter operation was refused at some time
+                                   (counters.numeric_errors): do not use the
+                                   result */
 } sc_health_t;
 
 typedef enum {
@@ -161,7 +165,7 @@ typedef struct {
     sc_real_t value[SC_N_PARAMS];   /* SI */
     sc_real_t sigma[SC_N_PARAMS];   /* SI */
     sc_real_t sigma0[SC_N_PARAMS];  /* SI */
-    const char *name[SC_N_PARAMS];  /* INTERFACES.md names */
+    const char *name[SC_N_PARAMS];  /* docs/INTERFACES.md names */
     const char *unit[SC_N_PARAMS];  /* SI unit strings */
     sc_real_t t_ref_c;
     sc_real_t duration_s;           /* time covered by used samples */
@@ -174,59 +178,27 @@ typedef struct {
     sc_thermal_stats_t thermal;
 } sc_result_t;
 
-typedef struct {
-    sc_config_t cfg;
-    sc_phase_t phase;
-    /* the filter */
-    sc_ud_t ud;
-    sc_real_t p[SC_N_STATES];       /* estimates applied, internal units (att/earth: 0) */
-    sc_real_t x[SC_N_STATES];       /* filter mean: not yet applied part */
-    sc_real_t u_hat[3];             /* the filter's Earth rate, computed frame, rad/s */
-    sc_real_t u_sd[3];              /* the Earth rate the integrator removes itself */
-    sc_real_t C_prev[9];            /* C' of the previous sample */
-#if SC_WITH_LEVER
-    sc_real_t w_prev[3];            /* previous raw rate (lever-arm compensation) */
-#endif
-    sc_ud_struct_ws_t ws;
-    sc_model_rows_t rows;
-    /* intake */
-    int64_t last_utime_us;
-    int64_t t0_us;
-    int64_t interval_start_us;
-    int32_t last_seq;
-    int32_t rej_since_good;          /* rejected samples since the last good one */
-    int32_t last_dth[3], last_dv[3]; /* last good sample, for bridging */
-    int32_t nominal_dt_us;
-    int32_t max_dth_counts, max_dv_counts; /* plausibility limits per sample */
-    sc_real_t duration_s;
-    /* parts */
-    sc_align_t align;
-    sc_thermal_t thermal;
-    sc_strapdown_t sd;
-    sc_comp_t comp;
-    sc_model_temps_t temps;
-    bool temps_substituted;
-    bool temps_missing;
-    bool temps_missing_latched;
-    bool have_last;                  /* last_dth, last_dv hold a good sample */
-    sc_model_acc_t acc;
-    /* the latched interval, waiting for sc_step */
-    int32_t pending;
-    int32_t att_applied;            /* the latch's attitude feedback was taken */
-    sc_model_acc_t acc_latched;
-    sc_real_t dv_ref_latched[3];
-    sc_model_temps_t temps_latched;
-    sc_comp_t comp_latched;
-    sc_real_t u_hat_latched[3];
-    sc_real_t e_unres[3];           /* variance of the scale columns' specific
-                                       force error, instrument axes, (m/s^2)^2,
-                                       at the previous cycle (sc_step) */
-    sc_real_t e_rev[3];             /* that error as revealed so far, m/s^2 */
-    /* health */
-    sc_real_t nis;                  /* running mean of nu^2/s */
-    sc_real_t nu_mean[2];           /* running means of nu/sqrt(s), E and N components */
-    uint32_t meas_at_reinflation;   /* meas_used + meas_rejected then */
-    sc_counters_t cnt;
+/* One calibration, owned by the caller (static, no heap). Its inside is
+ * private to the library (sc_instance.h, for verification tools only); the
+ * size follows the options of sc_config.h. */
+/* Its size in bytes: reals of the U-D factors and their workspace, of the
+ * per-state vectors (configuration, estimates, rows: 10 n), of the fixed
+ * parts (strapdown, thermal, model sums: 477, plus the optional groups'),
+ * and about 500 bytes of integers. sc_calib.c refuses to build if the instance
+ * does not fit; a test keeps the bound within 16 bytes of it. */
+#define SC_CALIB_REALS                                                          \
+    (SC_UD_NMAX * (SC_UD_NMAX - 1) / 2 + SC_UD_NMAX + SC_UD_MMAX * SC_UD_NMAX   \
+     + (SC_UD_MMAX + 2) * (SC_UD_MMAX + SC_UD_RMAX) + SC_UD_MMAX * (SC_UD_MMAX - 1) / 2 \
+     + SC_UD_MMAX + 10 * SC_N_STATES + 477 + 33 * SC_WITH_LEVER + 72 * SC_WITH_GSENS)
+#define SC_CALIB_BYTES \
+    ((SC_REAL_DOUBLE ? 8 : 4) * SC_CALIB_REALS + 504 + 8 * ((SC_WITH_LEVER) || (SC_WITH_GSENS)))
+#define SC_CALIB_WORDS ((SC_CALIB_BYTES + 7) / 8)
+typedef struct sc_calib {
+    union {
+        double d;
+        int64_t i;
+        void *p;
+    } opaque_[SC_CALIB_WORDS];
 } sc_calib_t;
 
 /* sizeof(sc_calib_t) for callers that cannot see the build's options. */
@@ -257,7 +229,8 @@ sc_status_t sc_step(sc_calib_t *c);
 /* Estimates, sigmas, a priori sigmas, names and units (SI), counters. */
 sc_status_t sc_get_result(const sc_calib_t *c, sc_result_t *r);
 
-/* "ok", "recovering", "diverged", "inconsistent" (the JSON's words). */
+/* "ok", "recovering", "diverged", "inconsistent", "not_started",
+ * "no_measurement", "numeric_error" (the JSON's words). */
 const char *sc_health_str(sc_health_t h);
 
 /* Navigation mode: the coefficients of a result applied to raw data. */
@@ -278,13 +251,15 @@ sc_status_t sc_compensate(const sc_coeffs_t *k, const sc_real_t dtheta_lsb,
 
 /* Checkpoint: the whole state, versioned, with a CRC-32. */
 #define SC_CHECKPOINT_MAGIC 0x53434B50u /* "SCKP" */
-#define SC_CHECKPOINT_VERSION 4u
+#define SC_CHECKPOINT_VERSION 5u
 size_t sc_checkpoint_size(void);
 /* Writes sc_checkpoint_size() bytes; SC_E_ARG if cap is smaller. */
 sc_status_t sc_checkpoint_save(const sc_calib_t *c, uint8_t *buf, size_t cap, size_t *len);
 /* SC_E_FORMAT (wrong magic, version, size or build, or an intact record of
- * an unhealthy filter: wrong dimension, unknown phase, D not positive, a
- * non-finite estimate), SC_E_CRC (corrupted); c is untouched on error. */
+ * a state the library could not be in: a configuration sc_config_check
+ * refuses or constants not derived from it, wrong dimension, unknown
+ * phase, D not positive, a non-finite estimate), SC_E_CRC (corrupted); c
+ * is untouched on error. */
 sc_status_t sc_checkpoint_load(sc_calib_t *c, const uint8_t *buf, size_t len);
 
 #endif /* SC_CALIB_H */

@@ -20,7 +20,7 @@
 #define SC_REAL_DOUBLE 0
 #endif
 
-/* Optional parameter groups (MODEL.md): lever arm of the unit from the
+/* Optional parameter groups (docs/MODEL.md): lever arm of the unit from the
  * rotation centre (3 states) and g-sensitive gyro drift (9 states). */
 #ifndef SC_WITH_LEVER
 #define SC_WITH_LEVER 0
@@ -35,6 +35,82 @@
 #define SC_N_BASE_STATES 41
 #define SC_N_STATES \
     (SC_N_BASE_STATES + 3 * (SC_WITH_LEVER) + 9 * (SC_WITH_GSENS))
+/* The first SC_N_NAV states describe the computed frame (attitude error 3,
+ * horizontal Earth rate 2) and are reset at a re-alignment; the other
+ * SC_N_PARAMS are the sensor error parameters. */
+#define SC_N_NAV 5
+#define SC_N_PARAMS (SC_N_STATES - SC_N_NAV)
+
+/* Ranges sc_config_check enforces besides those of its table (sc_config.c,
+ * one line per setting): filter period 1 ms .. 10 s; a priori sigmas and
+ * values up to 1e7 internal units (sc_state_info: 1e7 ppm is 10, 1e7
+ * deg/h is 2,778 deg/s, 1e7 mg 98 km/s^2), so that their squares and
+ * products stay far inside float32. */
+#define SC_FILTER_PERIOD_MIN_US 1000
+#define SC_FILTER_PERIOD_MAX_US 10000000
+#define SC_SIGMA0_MAX SC_R(1e7)
+#define SC_P0_MAX SC_R(1e7)
+
+/* Default a priori sigmas of the frame states (sc_config_default), mrad:
+ * levelling leaves a tilt of about bias / g, so the tilt's is well above
+ * it; the azimuth's is small because the computed frame defines it (the
+ * Earth-rate states carry the heading, docs/MODEL.md). */
+#define SC_TILT_SIGMA0_NAV_MRAD SC_R(5.0)
+#define SC_TILT_SIGMA0_MEMS_MRAD SC_R(30.0)
+#define SC_AZIMUTH_SIGMA0_MRAD SC_R(0.01)
+
+/* Largest sc_config_t.max_bridge: bridging is done inside one sc_push_imu,
+ * so it bounds that call's work (each bridged sample costs one sample). */
+#ifndef SC_MAX_BRIDGE
+#define SC_MAX_BRIDGE 50
+#endif
+
+/* Plausibility limits in counts per sample (sc_intake.c) are clamped below
+ * this, which is below INT32_MAX with room for the real type's rounding. */
+#define SC_COUNT_LIMIT_MAX SC_R(2.1e9)
+
+/* Rest detection (sc_intake.h): blocks of 1/SC_REST_BLOCKS_PER_S s; a block
+ * is at rest when its mean rate is below SC_REST_RATE_RAD_S (0.5 deg/s),
+ * its |f| within SC_REST_G_TOL g of gravity and its mean f within
+ * SC_REST_JITTER g of the previous block's. */
+#ifndef SC_REST_BLOCKS_PER_S
+#define SC_REST_BLOCKS_PER_S SC_R(10.0)
+#endif
+#ifndef SC_REST_RATE_RAD_S
+#define SC_REST_RATE_RAD_S SC_R(0.0087266)
+#endif
+#ifndef SC_REST_G_TOL
+#define SC_REST_G_TOL SC_R(0.05)
+#endif
+#ifndef SC_REST_JITTER
+#define SC_REST_JITTER SC_R(0.01)
+#endif
+
+/* The |f| - g component of the measurement (sc_model_magnitude,
+ * docs/MODEL-NOTES.md "The magnitude's second-order term"): deferred while
+ * the square of its expected second-order term exceeds SC_MAG_DEFER_RATIO
+ * of the noise variance (0.09: the term above 0.3 of the noise sigma);
+ * when used, the term's spread enters R as if shared by SC_MAG_SHARED_S
+ * seconds of measurements (the error along the table axis stays the same
+ * until the axis changes: about a cycle, 660 s in the default plan). */
+#ifndef SC_MAG_DEFER_RATIO
+#define SC_MAG_DEFER_RATIO SC_R(0.09)
+#endif
+#ifndef SC_MAG_SHARED_S
+#define SC_MAG_SHARED_S SC_R(600.0)
+#endif
+
+/* The second-order releases (sc_cycle.c, docs/MODEL-NOTES.md "Scale
+ * products"): a variance release below SC_RELEASE_MIN_EPS times the
+ * precision of the state's D changes nothing and is skipped; the revealed
+ * tilt error accumulated for the magnitude's release restarts once what is
+ * still unrevealed is below SC_RELEASE_RESTART of it. */
+#define SC_RELEASE_MIN_EPS SC_R(0.25)
+#define SC_RELEASE_RESTART SC_R(0.01)
+
+/* A parameter group held fixed keeps its a priori variance times
+ * SC_FIXED_SIGMA_SCALE^2 (negligible, but a valid positive D). */
+#define SC_FIXED_SIGMA_SCALE SC_R(1e-6)
 
 /* Filter health (sc_step, docs/RELIABILITY.md "Filter health"). Two
  * statistics of the innovations, both expected small when the model fits:
@@ -71,6 +147,12 @@
 #ifndef SC_HEALTH_ATT_MAX_MRAD
 #define SC_HEALTH_ATT_MAX_MRAD 200
 #endif
+/* Each normalised innovation enters its running mean clipped at
+ * +-SC_HEALTH_MEAN_CLIP; a re-inflation scales P by the NIS mean, kept
+ * within [SC_HEALTH_INFLATE_MIN, SC_HEALTH_INFLATE_MAX]. */
+#define SC_HEALTH_MEAN_CLIP 10
+#define SC_HEALTH_INFLATE_MIN 2
+#define SC_HEALTH_INFLATE_MAX 100
 
 /* Largest state dimension the U-D routines accept (storage is sized by it). */
 #ifndef SC_UD_NMAX

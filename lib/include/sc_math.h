@@ -30,6 +30,19 @@
 #endif
 
 /* True when x is neither NaN nor infinite (no libm call, no promotion). */
+/* a - b for time stamps in us, saturated to the int64 range: every time
+ * difference in the library is taken with this. */
+static inline int64_t sc_time_diff_us(int64_t a, int64_t b)
+{
+    if (b < 0 && a > INT64_MAX + b) {
+        return INT64_MAX;
+    }
+    if (b > 0 && a < INT64_MIN + b) {
+        return INT64_MIN;
+    }
+    return a - b;
+}
+
 static inline int sc_isfinite(sc_real_t x)
 {
     return (x == x) && (x - x == x - x);
@@ -42,6 +55,7 @@ sc_real_t sc_vec3_norm(const sc_real_t a[3]);
 /* out = A x (out may not alias x) */
 void sc_mat3_mul_vec(const sc_real_t A[9], const sc_real_t x[3], sc_real_t out[3]);
 /* out = A^T x (out may not alias x) */
+/* [lib/ref: verification builds only] */
 void sc_mat3_tmul_vec(const sc_real_t A[9], const sc_real_t x[3], sc_real_t out[3]);
 /* out = A B (out may not alias A or B) */
 void sc_mat3_mul(const sc_real_t A[9], const sc_real_t B[9], sc_real_t out[9]);

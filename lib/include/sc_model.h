@@ -1,7 +1,7 @@
 /*
  * sc_model.h - the calibration model: compensation of raw increments with
  * the current estimates, the per-sample sums an interval needs, and the
- * rows of F (attitude rows only) and H built from them (MODEL.md).
+ * rows of F (attitude rows only) and H built from them (docs/MODEL.md).
  *
  * Conventions. Instrument frame b, computed level frame c (E, N, U).
  * C' (flat row-major [9]) maps b -> c. Parameter values p are kept in the
@@ -138,9 +138,9 @@ typedef struct {
     sc_real_t z[3];
     sc_real_t r_mg2;
     sc_real_t q_att_mrad2; /* attitude process noise over the interval, mrad^2 */
-    sc_real_t r3_mg2;      /* variance the |f| - g component is used with: r_mg2
-                              from sc_model_build, plus sc_step's shared
-                              second-order term (docs/MODEL-NOTES.md) */
+    sc_real_t r3_mg2;      /* variance the |f| - g component is used with:
+                              r_mg2, plus the shared second-order term
+                              of sc_model_magnitude */
 } sc_model_rows_t;
 
 typedef struct {
@@ -158,5 +158,18 @@ typedef struct {
 sc_status_t sc_model_build(const sc_model_acc_t *a, const sc_comp_t *c,
                            const sc_model_temps_t *t, const sc_model_env_t *env,
                            const sc_real_t dv_ref[3], sc_model_rows_t *out);
+
+/* The third component, |f| - g, carries a second-order term
+ * q = g |x_h|^2 / 2 of the horizontal tilt error x_h (docs/MODEL-NOTES.md
+ * "The magnitude's second-order term"). Given the tilt block of P (Pt,
+ * mrad^2, row-major 2 x 2) and of the mean (x_tilt, mrad), this sets
+ * o->r3_mg2, the variance the component is used with: r_mg2 plus var(q)
+ * as if shared by SC_MAG_SHARED_S seconds of intervals of length T s. It
+ * returns 1 when the component is to be deferred: E[q]^2 above
+ * SC_MAG_DEFER_RATIO r_mg2 (no inflation can represent a bias shared by
+ * every measurement; the information comes back whenever the tilt is
+ * resolved). O(1). */
+int sc_model_magnitude(const sc_real_t Pt[4], const sc_real_t x_tilt[2], sc_real_t gravity,
+                       sc_real_t T, sc_model_rows_t *o);
 
 #endif /* SC_MODEL_H */

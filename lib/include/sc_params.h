@@ -1,6 +1,6 @@
 /*
  * sc_params.h - the calibration parameters: state layout, names, units and
- * the nominal grades' a priori sigmas (MODEL.md, INTERFACES.md).
+ * the nominal grades' a priori sigmas (docs/MODEL.md, docs/INTERFACES.md).
  *
  * The filter state is the computed frame's errors (attitude, horizontal
  * Earth rate) followed by the sensor error parameters (the paper's 36 plus
@@ -13,10 +13,16 @@
 
 #include "sc_types.h"
 
+/* The internal units in SI (sc_state_info_t.si_per_unit uses them). */
+#define SC_MRAD SC_R(1e-3)                /* rad */
+#define SC_MG SC_R(9.80665e-3)            /* m/s^2 */
+#define SC_UG SC_R(9.80665e-6)            /* m/s^2 */
+#define SC_DEGH SC_R(4.84813681109536e-6) /* rad/s: one deg/h */
+
 /* State indices (first element of each group).
  *
  * The first SC_N_NAV states describe the computed frame, the rest are the
- * sensor error parameters of MODEL.md:
+ * sensor error parameters of docs/MODEL.md:
  *   att    attitude error x of the computed level frame (C' = (I + [x x]) C)
  *   earth  error of the horizontal Earth rate as seen in the computed frame
  *          (east, north). The computed frame's azimuth is never linearised:
@@ -27,7 +33,6 @@
 enum {
     SC_X_ATT = 0,            /* attitude error, computed-frame axes E, N, U, 3 */
     SC_X_EARTH = 3,          /* horizontal Earth rate error E, N, 2 */
-    SC_N_NAV = 5,            /* states describing the frame, reset on re-alignment */
     SC_X_ACC_BIAS = 5,       /* 3 */
     SC_X_ACC_GAMMA = 8,      /* xx, yx, yy, zx, zy, zz (lower triangle), 6 */
     SC_X_GYRO_BIAS = 14,     /* 3 */
@@ -51,28 +56,10 @@ enum {
 
 /* Sensor (row) and axis (column) of acc.gamma state SC_X_ACC_GAMMA + m,
  * m = 0..5: the order of the enum above. */
-extern const int sc_acc_gamma_row[6];
-extern const int sc_acc_gamma_col[6];
+extern const uint8_t sc_acc_gamma_row[6];
+extern const uint8_t sc_acc_gamma_col[6];
 
-/* Number of calibration parameters (states after the attitude error). */
-#define SC_N_PARAMS (SC_N_STATES - SC_N_NAV)
-
-/* Nominal grades of MODEL.md. */
-typedef enum { SC_GRADE_NAV = 0, SC_GRADE_MEMS = 1, SC_GRADE_COUNT = 2 } sc_grade_t;
-
-typedef struct {
-    const char *name;       /* "acc.bias.x" (INTERFACES.md) */
-    const char *si_unit;    /* "m/s^2" */
-    const char *eng_unit;   /* unit of the internal state and of reports: "mg" */
-    sc_real_t si_per_unit;  /* SI value of one internal unit */
-    sc_real_t sigma0[SC_GRADE_COUNT]; /* a priori sigma, internal units */
-} sc_state_info_t;
-
-/* Description of state i, 0 <= i < SC_N_STATES (NULL otherwise). */
-const sc_state_info_t *sc_state_info(int i);
-
-/* Index of the state named `name` (e.g. "gyro.bias.z"), or -1. */
-int sc_state_index(const char *name);
+/* sc_grade_t, sc_state_info_t, sc_state_info, sc_state_index: sc_types.h */
 
 /* Noise densities of a grade (SI). */
 typedef struct {

@@ -147,7 +147,7 @@
 #define SC_STRAPDOWN_MAX_DT_US 1000000
 #endif
 
-/* Earth rotation rate, rad/s (MODEL.md). */
+/* Earth rotation rate, rad/s (docs/MODEL.md). */
 #define SC_EARTH_RATE_RAD_S SC_R(7.292115e-5)
 
 typedef struct {
@@ -280,6 +280,7 @@ sc_status_t sc_strapdown_correct_attitude(sc_strapdown_t *sd, const sc_real_t x_
  * as a normalised quaternion (float accuracy, ~1e-7 rad).
  * Errors: SC_E_ARG (NULL), SC_E_STATE (not initialised).
  */
+/* [lib/ref: verification builds only, not in the firmware library] */
 sc_status_t sc_strapdown_attitude(const sc_strapdown_t *sd, sc_real_t q_ref[4]);
 
 /*
@@ -288,6 +289,7 @@ sc_status_t sc_strapdown_attitude(const sc_strapdown_t *sd, sc_real_t q_ref[4]);
  * caller's and the tests' use (for example to express an inertial
  * quantity in reference axes). Errors: SC_E_ARG (NULL), SC_E_STATE.
  */
+/* [lib/ref: verification builds only, not in the firmware library] */
 sc_status_t sc_strapdown_earth_rotation(const sc_strapdown_t *sd, int64_t t_us, sc_real_t E[4]);
 
 #endif /* SC_STRAPDOWN_H */

@@ -1,9 +1,9 @@
 /*
  * sc_thermal.h - temperature counts -> T (deg C) and dT/dt (C/s) for the six
- * temperature sensors of the unit (MODEL.md "dT/dt ... must be estimated").
+ * temperature sensors of the unit (docs/MODEL.md "dT/dt ... must be estimated").
  *
  * Channels: 0..2 accelerometer x, y, z; 3..5 gyro x, y, z (the order of
- * temperature_t in INTERFACES.md). Input: one call per temperature message
+ * temperature_t in docs/INTERFACES.md). Input: one call per temperature message
  * with its utime (us), six int16 counts and the invalid bitmask. Output: a
  * query at any time t (normally the filter's measurement time, which is not
  * synchronous with the temperature samples) gives per channel T(t), dT/dt(t),
@@ -142,31 +142,7 @@
 #define SC_THERMAL_RATE_SIGMA0 SC_R(0.1)
 #endif
 
-typedef struct {
-    sc_real_t lsb_c;            /* C per count (default 1/256) */
-    sc_real_t noise_c;          /* sensor noise sigma, C (default 0.005) */
-    sc_real_t rate_psd;         /* q, PSD of the rate's random walk, C^2/s^3
-                                   (default: tau_lag 4 s at 10 Hz) */
-    sc_real_t rate_sigma_valid_c_s; /* own estimate valid below this rate
-                                   sigma, C/s (default 1e-3) */
-    sc_real_t min_c, max_c;     /* plausible range, C (default -60, +130) */
-    int32_t gap_us;             /* message gap / channel outage that restarts
-                                   the estimate, us (default 2 s, <= 60 s) */
-    int32_t stuck_us;           /* unchanged count for this long = stuck, us
-                                   (default 10 s) */
-} sc_thermal_config_t;
-
-typedef struct {
-    uint32_t messages;          /* messages with an increasing utime */
-    uint32_t accepted;          /* channel samples used by the estimator */
-    uint32_t rej_flagged;       /* channel samples with the invalid bit */
-    uint32_t rej_time;          /* messages with a non-increasing utime */
-    uint32_t rej_absurd;        /* channel samples out of range / full scale */
-    uint32_t rej_stuck;         /* channel samples while the channel is stuck */
-    uint32_t stuck_events;      /* channels declared stuck */
-    uint32_t gaps;              /* message gaps > gap_us */
-    uint32_t reinits;           /* restarts of a channel that had an estimate */
-} sc_thermal_stats_t;
+/* sc_thermal_config_t and sc_thermal_stats_t: sc_types.h */
 
 /* Per-channel state (internal; documented for checkpoint readers). */
 typedef struct {
@@ -180,13 +156,18 @@ typedef struct {
     uint8_t flags;              /* SC_THERMAL_F_* (internal) */
 } sc_thermal_channel_t;
 
+/* What sc_thermal_init derives from a configuration. */
+typedef struct {
+    sc_real_t lsb_c, r_c2, q, p22_valid;
+    int32_t gap_us, stuck_us;
+    int16_t min_counts, max_counts;      /* plausible counts, inclusive */
+} sc_thermal_consts_t;
+
 typedef struct {
     int64_t t_us;               /* time of the newest accepted message */
     sc_thermal_channel_t ch[SC_THERMAL_NCH];
     sc_thermal_stats_t stats;
-    sc_real_t lsb_c, r_c2, q, p22_valid; /* derived from the configuration */
-    int32_t gap_us, stuck_us;
-    int16_t min_counts, max_counts;      /* plausible counts, inclusive */
+    sc_thermal_consts_t k;      /* derived from the configuration */
     uint8_t flags;              /* started, noise dithers (internal) */
 } sc_thermal_t;
 
@@ -218,8 +199,13 @@ sc_status_t sc_thermal_tune_for_lag(sc_thermal_config_t *cfg, sc_real_t lag_s,
                                     int32_t period_us);
 
 /* Predicted bandwidth, lag and noise of cfg at period_us. SC_E_ARG as above. */
+/* [lib/ref: verification builds only, not in the firmware library] */
 sc_status_t sc_thermal_expected(const sc_thermal_config_t *cfg, int32_t period_us,
                                 sc_thermal_expect_t *out);
+
+/* SC_OK if cfg is a configuration sc_thermal_init accepts (finite, in
+ * range, plausible counts inside the int16 range), else SC_E_ARG. */
+sc_status_t sc_thermal_config_check(const sc_thermal_config_t *cfg);
 
 /* Initialises th (all channels without estimate, stats zero). cfg NULL means
  * the defaults. SC_E_ARG for NULL th or a configuration out of range
@@ -247,5 +233,9 @@ sc_status_t sc_thermal_query(const sc_thermal_t *th, int64_t t_us,
 
 /* Copy of the counters. SC_E_ARG for NULL. */
 sc_status_t sc_thermal_get_stats(const sc_thermal_t *th, sc_thermal_stats_t *out);
+
+/* The constants sc_thermal_init derives from cfg (a restored checkpoint
+ * must hold exactly these). SC_E_ARG for a configuration it refuses. */
+sc_status_t sc_thermal_consts(const sc_thermal_config_t *cfg, sc_thermal_consts_t *k);
 
 #endif /* SC_THERMAL_H */

@@ -19,8 +19,8 @@
  * Storage. U's strictly upper triangle is packed column by column:
  *   U(i, j), 0 <= i < j < n, lives at u[SC_UD_IDX(i, j)] = u[j*(j-1)/2 + i],
  * the unit diagonal is implicit and D is a separate array. Why:
- *   - memory: n(n-1)/2 + n reals instead of n^2 (for n = 39, 741 + 39 reals =
- *     3120 bytes in float, against 6084 for a square U; the 8 KiB RAM budget
+ *   - memory: n(n-1)/2 + n reals instead of n^2 (for n = 41, 820 + 41 reals =
+ *     3444 bytes in float, against 6724 for a square U; the 8 KiB RAM budget
  *     per calibration instance cannot afford the square form);
  *   - every kernel here walks U by columns (Bierman's f = U^T h and its
  *     column updates, Agee-Turner, the cross block A Uab + B Ub, which is a
@@ -80,7 +80,7 @@
 #define SC_UD_ULEN(n) ((n) > 1 ? SC_UD_NPACKED(n) : 1)
 
 /* The factors of one covariance. Size: sizeof(int) + (SC_UD_ULEN(NMAX) +
- * NMAX) reals, e.g. 3124 bytes for n = 39 in float (plus padding). Copy it
+ * NMAX) reals, e.g. 3448 bytes for n = 41 in float. Copy it
  * with plain assignment or memcpy; it holds no pointers. */
 typedef struct {
     int n;                             /* state dimension, 1..SC_UD_NMAX */
@@ -90,7 +90,8 @@ typedef struct {
 
 /* Workspace of sc_ud_thornton (the dense reference path): n x (n + r)
  * weighted matrix, weights and the new factors before they are committed.
- * About 2 (n + r)^2 reals: for n = 39, r = 6, 10 KiB in float. Keep it out
+ * n (n + r) + n (n + 1) / 2 + 2 (n + r) reals: 11.3 KiB in float for n = 41,
+ * r = 6. Keep it out
  * of the firmware's RAM budget: production code uses the structured update. */
 typedef struct {
     sc_real_t w[SC_UD_NMAX * (SC_UD_NMAX + SC_UD_RMAX)];
@@ -102,7 +103,7 @@ typedef struct {
 
 /* Workspace of sc_ud_time_update_structured: the first m rows of Phi U
  * (m x n, staged column-major) and the m x (m + r) Gram-Schmidt block. For
- * n = 39, m = 3, r = 6: 117 + 27 + 9 + 9 + 3 + 3 reals = 672 bytes in float. */
+ * n = 41, m = 3, r = 6: 123 + 27 + 9 + 9 + 3 + 3 reals = 696 bytes in float. */
 typedef struct {
     sc_real_t top[SC_UD_MMAX * SC_UD_NMAX];
     sc_real_t w[SC_UD_MMAX * (SC_UD_MMAX + SC_UD_RMAX)];
@@ -128,6 +129,7 @@ sc_status_t sc_ud_init_diag(sc_ud_t *ud, int n, const sc_real_t *var);
  * numerically positive definite in the real type; *ud is left INVALID,
  * ud->n = 0). Cost n^3/6 multiply-adds, no workspace.
  */
+/* [lib/ref: verification builds only, not in the firmware library] */
 sc_status_t sc_ud_factor(sc_ud_t *ud, int n, const sc_real_t *P);
 
 /*
@@ -136,6 +138,7 @@ sc_status_t sc_ud_factor(sc_ud_t *ud, int n, const sc_real_t *P);
  * needs P. Errors: SC_E_ARG, SC_E_DIM (ud->n), SC_E_NAN (non-finite result;
  * P then holds partial results). Cost n^3/6.
  */
+/* [lib/ref: verification builds only, not in the firmware library] */
 sc_status_t sc_ud_to_cov(const sc_ud_t *ud, sc_real_t *P);
 
 /*
@@ -177,8 +180,7 @@ sc_status_t sc_ud_variance(const sc_ud_t *ud, int k, sc_real_t *var);
  * SC_E_NOT_POSDEF (a D element of the factor <= 0, or an updated D element
  * underflowing to 0, e.g. r and D near the smallest normal number).
  * Cost: 1.5 n^2 + O(n) multiply-adds and n divisions; stack 3n reals
- * (468 bytes in float for n = 39). For n = 39 about 12k x86-64
- * instructions (make bench).
+ * (492 bytes in float for n = 41). Measured cost: bench/baseline.txt.
  */
 sc_status_t sc_ud_bierman_update(sc_ud_t *ud, sc_real_t *x, const sc_real_t *h,
                                  sc_real_t z, sc_real_t r, sc_real_t gate,
@@ -203,6 +205,7 @@ sc_status_t sc_ud_bierman_update(sc_ud_t *ud, sc_real_t *x, const sc_real_t *h,
  * Cost: n^3/2 (Phi U) + n^2 (n + r) (MWGS) multiply-adds, n divisions. This
  * is the reference / benchmark path; see sc_ud_time_update_structured.
  */
+/* [lib/ref: verification builds only, not in the firmware library] */
 sc_status_t sc_ud_thornton(sc_ud_t *ud, const sc_real_t *phi, int r,
                            const sc_real_t *G, const sc_real_t *q,
                            sc_ud_dense_ws_t *ws);
@@ -237,9 +240,8 @@ sc_status_t sc_ud_thornton(sc_ud_t *ud, const sc_real_t *phi, int r,
  * SC_E_NAN (non-finite input or result), SC_E_NOT_POSDEF (new Da element
  * <= 0: A singular without noise on that direction).
  * Cost: m n (n - 1) / 2 multiply-adds for the first m rows of Phi U, plus
- * O(m^2 (m + r)); m divisions. For n = 39, m = 3: about 2.3k multiply-adds,
- * against about 94k for sc_ud_thornton (make bench: about 10.6k against
- * 682k x86-64 instructions, r = 3).
+ * O(m^2 (m + r)); m divisions. For n = 41, m = 3: about 2.5k multiply-adds,
+ * against about 110k for sc_ud_thornton (measured: bench/baseline.txt).
  */
 sc_status_t sc_ud_time_update_structured(sc_ud_t *ud, int m, const sc_real_t *phi_top,
                                          int r, const sc_real_t *Ga, const sc_real_t *q,
@@ -256,6 +258,7 @@ sc_status_t sc_ud_time_update_structured(sc_ud_t *ud, int m, const sc_real_t *ph
  * SC_E_NOT_POSDEF (a D element <= 0 on entry: unchanged).
  * Cost n^2 multiply-adds (at most), n divisions; stack n reals.
  */
+/* [lib/ref: verification builds only, not in the firmware library] */
 sc_status_t sc_ud_rank1_update(sc_ud_t *ud, sc_real_t c, const sc_real_t *v);
 
 /*

@@ -44,13 +44,6 @@ void sc_mat3_mul_vec(const sc_real_t A[9], const sc_real_t x[3], sc_real_t out[3
     }
 }
 
-void sc_mat3_tmul_vec(const sc_real_t A[9], const sc_real_t x[3], sc_real_t out[3])
-{
-    int i;
-    for (i = 0; i < 3; i++) {
-        out[i] = A[0 + i] * x[0] + A[3 + i] * x[1] + A[6 + i] * x[2];
-    }
-}
 
 void sc_mat3_mul(const sc_real_t A[9], const sc_real_t B[9], sc_real_t out[9])
 {
@@ -106,7 +99,7 @@ void sc_quat_to_dcm(const sc_real_t q[4], sc_real_t C[9])
     C[8] = w * w - x * x - y * y + z * z;
 }
 
-void sc_quat_from_rotvec(const sc_real_t phi[3], sc_real_t q[4])
+SC_COLD void sc_quat_from_rotvec(const sc_real_t phi[3], sc_real_t q[4])
 {
     sc_real_t a2 = sc_vec3_dot(phi, phi);
     sc_real_t a = sc_sqrt(a2);

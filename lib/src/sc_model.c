@@ -7,6 +7,7 @@
 #include <string.h>
 #include "sc_model.h"
 #include "sc_math.h"
+#include "sc_attr.h"
 
 #define ONE_THIRD (SC_R(1.0) / SC_R(3.0))
 
@@ -19,7 +20,7 @@ static sc_real_t si(int state)
 }
 
 /* out = (I + A)^-1 by the adjugate; SC_E_NAN if singular or not finite. */
-static sc_status_t inv_i_plus(const sc_real_t A[9], sc_real_t out[9])
+SC_COLD static sc_status_t inv_i_plus(const sc_real_t A[9], sc_real_t out[9])
 {
     sc_real_t m[9], det;
     int i;
@@ -48,7 +49,7 @@ static sc_status_t inv_i_plus(const sc_real_t A[9], sc_real_t out[9])
     return SC_OK;
 }
 
-sc_status_t sc_model_comp(const sc_real_t p[SC_N_STATES], const sc_model_temps_t *t,
+SC_COLD sc_status_t sc_model_comp(const sc_real_t p[SC_N_STATES], const sc_model_temps_t *t,
                           sc_comp_t *out)
 {
     sc_real_t Ag[9], Aa[9];
@@ -526,4 +527,20 @@ sc_status_t sc_model_build(const sc_model_acc_t *a, const sc_comp_t *c,
         }
     }
     return SC_OK;
+}
+
+SC_COLD int sc_model_magnitude(const sc_real_t Pt[4], const sc_real_t x_tilt[2], sc_real_t gravity,
+                       sc_real_t T, sc_model_rows_t *o)
+{
+    /* the term g |x_h|^2 / 2 in mg for x_h in mrad */
+    const sc_real_t k2 = SC_R(0.5) * gravity * SC_MRAD * SC_MRAD / si(SC_X_ACC_BIAS);
+    const sc_real_t x0 = x_tilt[0], x1 = x_tilt[1];
+    /* its expected size: E|x_h|^2 = |x|^2 + tr(Pt) */
+    const sc_real_t e2 = k2 * (x0 * x0 + x1 * x1 + Pt[0] + Pt[3]);
+    /* its spread: var(q) = k2^2 (2 tr(Pt^2) + 4 x^T Pt x) */
+    const sc_real_t vq = k2 * k2
+        * (SC_R(2.0) * (Pt[0] * Pt[0] + SC_R(2.0) * Pt[1] * Pt[1] + Pt[3] * Pt[3])
+           + SC_R(4.0) * (x0 * (Pt[0] * x0 + Pt[1] * x1) + x1 * (Pt[2] * x0 + Pt[3] * x1)));
+    o->r3_mg2 = o->r_mg2 + SC_MAG_SHARED_S / T * vq;
+    return e2 * e2 > SC_MAG_DEFER_RATIO * o->r_mg2;
 }

@@ -1,17 +1,17 @@
 /*
- * sc_params.c - the table of states: names (INTERFACES.md), units, scaling
- * and the nominal grades' a priori sigmas (MODEL.md).
+ * sc_params.c - the table of states: names (docs/INTERFACES.md), units,
+ * scaling and the nominal grades' a priori sigmas (docs/MODEL.md).
  */
 #include <string.h>
 #include "sc_params.h"
 #include "sc_attr.h"
 
-/* SI value of one internal unit */
-#define MRAD SC_R(1e-3)
-#define MG SC_R(9.80665e-3)
-#define UG SC_R(9.80665e-6)
+/* SI value of one internal unit (the others: sc_params.h) */
+#define MRAD SC_MRAD
+#define MG SC_MG
+#define UG SC_UG
+#define DEGH SC_DEGH
 #define PPM SC_R(1e-6)
-#define DEGH SC_R(4.84813681109536e-6) /* deg/h in rad/s */
 #define MM SC_R(1e-3)
 
 #define ROW3(grp, s, e, f, n, m) \
@@ -19,8 +19,8 @@
     {grp ".z", (s), (e), (f), {(n), (m)}}
 
 /* Attitude sigmas are placeholders: alignment sets the real ones. */
-const int sc_acc_gamma_row[6] = {0, 1, 1, 2, 2, 2};
-const int sc_acc_gamma_col[6] = {0, 0, 1, 0, 1, 2};
+const uint8_t sc_acc_gamma_row[6] = {0, 1, 1, 2, 2, 2};
+const uint8_t sc_acc_gamma_col[6] = {0, 0, 1, 0, 1, 2};
 
 static const sc_state_info_t k_states[SC_N_STATES] = {
     ROW3("att", "rad", "mrad", MRAD, SC_R(1.0), SC_R(10.0)),

@@ -6,6 +6,7 @@
  */
 #include <string.h>
 #include "sc_store.h"
+#include "sc_instance.h"
 #include "sc_crc.h"
 #include "sc_math.h"
 #include "sc_attr.h"
@@ -380,27 +381,24 @@ SC_COLD sc_status_t sc_store_clear(const sc_store_cfg_t *cfg)
 
 SC_COLD sc_status_t sc_store_result_from_calib(const sc_calib_t *c, sc_store_result_t *r)
 {
-    sc_real_t var[SC_N_STATES];
+    sc_real_t sigma[SC_N_STATES];
     sc_status_t st;
-    int i;
     if (c == NULL || r == NULL) {
         return SC_E_ARG;
     }
-    st = sc_ud_variances(&c->ud, var);
+    st = sc_instance_sigmas(sc_inspect(c), sigma);
     if (st != SC_OK) {
         return st;
     }
     (void)memset(r, 0, sizeof *r);
     r->layout = SC_STORE_RESULT_LAYOUT;
-    r->cycles = c->cnt.cycles;
-    r->duration_s = c->duration_s;
+    r->cycles = sc_inspect(c)->cnt.cycles;
+    r->duration_s = sc_inspect(c)->duration_s;
     st = sc_coeffs_from_calib(c, &r->coeffs);
     if (st != SC_OK) {
         return st;
     }
-    for (i = 0; i < SC_N_STATES; i++) {
-        r->sigma[i] = var[i] > SC_R(0.0) ? sc_sqrt(var[i]) : SC_R(0.0);
-    }
+    (void)memcpy(r->sigma, sigma, sizeof r->sigma);
     return SC_OK;
 }
 

@@ -14,7 +14,7 @@
  *    q_start = E(t) q_in for the samples that follow.
  */
 #include <string.h>
-#include "sc_strapdown.h"
+#include "sc_strapdown_priv.h"
 #include "sc_math.h"
 #include "sc_attr.h"
 
@@ -231,7 +231,7 @@ SC_COLD static void ff_quat_of_rotvec(const sc_ff_t phi_in[3], sc_ff_t q[4])
 
 /* E = R(-u dt) for dt_us microseconds: the angle Omega dt in float-float,
  * reduced modulo 2 pi, then float sin/cos (error ~1e-7 rad, any dt). */
-SC_COLD static void earth_quat(const sc_strapdown_t *sd, int64_t dt_us, sc_real_t E[4])
+SC_COLD void sc_strapdown_earth_quat(const sc_strapdown_t *sd, int64_t dt_us, sc_real_t E[4])
 {
     const sc_ff_t omega = sc_ff_make(omega_us_hi, omega_us_lo);
     const sc_ff_t two_pi = sc_ff_make(two_pi_hi, two_pi_lo);
@@ -257,7 +257,7 @@ static void refresh_start(sc_strapdown_t *sd)
 {
     sc_real_t E[4], qi[4];
     int i;
-    earth_quat(sd, sd->t_fold_us - sd->t0_us, E);
+    sc_strapdown_earth_quat(sd, sd->t_fold_us - sd->t0_us, E);
     for (i = 0; i < 4; i++) {
         qi[i] = sd->q_in[i].hi;
     }
@@ -535,7 +535,7 @@ sc_status_t sc_strapdown_end_interval(sc_strapdown_t *sd, sc_strapdown_interval_
     return SC_OK;
 }
 
-sc_status_t sc_strapdown_correct_attitude(sc_strapdown_t *sd, const sc_real_t x_ref[3])
+SC_COLD sc_status_t sc_strapdown_correct_attitude(sc_strapdown_t *sd, const sc_real_t x_ref[3])
 {
     sc_real_t E[4], Ec[4], x_in[3];
     sc_ff_t phi[3], dq[4], qn[4];
@@ -552,7 +552,7 @@ sc_status_t sc_strapdown_correct_attitude(sc_strapdown_t *sd, const sc_real_t x_
         }
     }
     /* C_ref' = R(-x) E C_in  =>  C_in' = R(-E^T x) C_in, E^T x = E* x E */
-    earth_quat(sd, sd->t_us - sd->t0_us, E);
+    sc_strapdown_earth_quat(sd, sd->t_us - sd->t0_us, E);
     Ec[0] = E[0];
     Ec[1] = -E[1];
     Ec[2] = -E[2];
@@ -573,37 +573,3 @@ sc_status_t sc_strapdown_correct_attitude(sc_strapdown_t *sd, const sc_real_t x_
     return SC_OK;
 }
 
-SC_COLD sc_status_t sc_strapdown_attitude(const sc_strapdown_t *sd, sc_real_t q_ref[4])
-{
-    sc_real_t E[4], qi[4], qr[4], t[4], r[3];
-    int i;
-    if (sd == NULL || q_ref == NULL) {
-        return SC_E_ARG;
-    }
-    if (sd->magic != SC_STRAPDOWN_MAGIC) {
-        return SC_E_STATE;
-    }
-    earth_quat(sd, sd->t_us - sd->t0_us, E);
-    for (i = 0; i < 4; i++) {
-        qi[i] = sd->q_in[i].hi;
-    }
-    for (i = 0; i < 3; i++) {
-        r[i] = sd->alpha[i] + sd->beta[i];
-    }
-    quat_of_rotvec(r, qr);
-    sc_quat_mul(qi, qr, t);
-    sc_quat_mul(E, t, q_ref);
-    return sc_quat_normalize(q_ref);
-}
-
-SC_COLD sc_status_t sc_strapdown_earth_rotation(const sc_strapdown_t *sd, int64_t t_us, sc_real_t E[4])
-{
-    if (sd == NULL || E == NULL) {
-        return SC_E_ARG;
-    }
-    if (sd->magic != SC_STRAPDOWN_MAGIC) {
-        return SC_E_STATE;
-    }
-    earth_quat(sd, t_us - sd->t0_us, E);
-    return SC_OK;
-}

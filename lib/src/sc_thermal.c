@@ -5,7 +5,7 @@
  */
 #include <string.h>
 #include "sc_math.h"
-#include "sc_thermal.h"
+#include "sc_thermal_priv.h"
 #include "sc_attr.h"
 
 /* channel flags */
@@ -17,8 +17,6 @@
 #define G_STARTED 0x01u     /* t_us holds a message time */
 #define G_DITHER 0x02u      /* noise_c >= lsb_c / 2: the count must move */
 
-#define SQRT2 SC_R(1.41421356237309505)
-#define US_TO_S SC_R(1e-6)
 #define GAP_US_MAX 60000000
 #define COUNT_MIN (-32767)  /* -32768 and 32767 are full scale: rejected */
 #define COUNT_MAX 32766
@@ -33,32 +31,6 @@ static int32_t sat_add(int32_t a, int32_t b_nonneg)
     return (a > INT32_MAX - b_nonneg) ? INT32_MAX : a + b_nonneg;
 }
 
-/* *d = a - b, or 0 if that overflows int64 (then *d saturates). */
-static int time_diff(int64_t a, int64_t b, int64_t *d)
-{
-    if (b > 0 && a < INT64_MIN + b) {
-        *d = INT64_MIN;
-        return 0;
-    }
-    if (b < 0 && a > INT64_MAX + b) {
-        *d = INT64_MAX;
-        return 0;
-    }
-    *d = a - b;
-    return 1;
-}
-
-SC_COLD static int noise_ok(sc_real_t lsb_c, sc_real_t noise_c)
-{
-    return sc_isfinite(lsb_c) && sc_isfinite(noise_c) && lsb_c > SC_R(0.0) &&
-           lsb_c <= SC_R(1.0) && noise_c >= SC_R(0.0) && noise_c <= SC_R(10.0);
-}
-
-/* measurement variance: noise plus uniform quantisation */
-static sc_real_t meas_var(sc_real_t lsb_c, sc_real_t noise_c)
-{
-    return noise_c * noise_c + lsb_c * lsb_c / SC_R(12.0);
-}
 
 SC_COLD sc_status_t sc_thermal_config_default(sc_thermal_config_t *cfg)
 {
@@ -92,34 +64,12 @@ SC_COLD sc_status_t sc_thermal_tune_for_lag(sc_thermal_config_t *cfg, sc_real_t 
     return SC_OK;
 }
 
-SC_COLD sc_status_t sc_thermal_expected(const sc_thermal_config_t *cfg, int32_t period_us,
-                                sc_thermal_expect_t *out)
-{
-    sc_real_t r, w0;
-    if (cfg == NULL || out == NULL || !noise_ok(cfg->lsb_c, cfg->noise_c) ||
-        !sc_isfinite(cfg->rate_psd) || !(cfg->rate_psd > SC_R(0.0)) || period_us <= 0 ||
-        period_us > 10000000) {
-        return SC_E_ARG;
-    }
-    r = meas_var(cfg->lsb_c, cfg->noise_c) * (sc_real_t)period_us * US_TO_S;
-    w0 = sc_sqrt(sc_sqrt(cfg->rate_psd / r));
-    out->bandwidth_rad_s = w0;
-    out->lag_s = SQRT2 / w0;
-    out->rate_noise_c_s = sc_sqrt(r * w0 * w0 * w0 / (SC_R(2.0) * SQRT2));
-    out->temp_noise_c = sc_sqrt(r * SC_R(3.0) * w0 / (SC_R(2.0) * SQRT2));
-    return SC_OK;
-}
 
-SC_COLD sc_status_t sc_thermal_init(sc_thermal_t *th, const sc_thermal_config_t *cfg)
+SC_COLD sc_status_t sc_thermal_config_check(const sc_thermal_config_t *cfg)
 {
-    sc_thermal_config_t def;
     sc_real_t vmin, vmax;
-    if (th == NULL) {
-        return SC_E_ARG;
-    }
     if (cfg == NULL) {
-        (void)sc_thermal_config_default(&def);
-        cfg = &def;
+        return SC_E_ARG;
     }
     if (!noise_ok(cfg->lsb_c, cfg->noise_c) || !sc_isfinite(cfg->rate_psd) ||
         !(cfg->rate_psd > SC_R(0.0)) || !sc_isfinite(cfg->rate_sigma_valid_c_s) ||
@@ -128,13 +78,24 @@ SC_COLD sc_status_t sc_thermal_init(sc_thermal_t *th, const sc_thermal_config_t 
         cfg->gap_us > GAP_US_MAX || cfg->stuck_us <= 0) {
         return SC_E_ARG;
     }
-    /* plausible counts: ceil(min/lsb) .. floor(max/lsb), inside the int16
-     * range without its full-scale codes */
     vmin = -sc_floor(-cfg->min_c / cfg->lsb_c);
     vmax = sc_floor(cfg->max_c / cfg->lsb_c);
     if (vmin > (sc_real_t)COUNT_MAX || vmax < (sc_real_t)COUNT_MIN) {
         return SC_E_ARG;
     }
+    return SC_OK;
+}
+
+SC_COLD sc_status_t sc_thermal_consts(const sc_thermal_config_t *cfg, sc_thermal_consts_t *k)
+{
+    sc_real_t vmin, vmax;
+    if (k == NULL || sc_thermal_config_check(cfg) != SC_OK) {
+        return SC_E_ARG;
+    }
+    /* plausible counts: ceil(min/lsb) .. floor(max/lsb), inside the int16
+     * range without its full-scale codes (sc_thermal_config_check) */
+    vmin = -sc_floor(-cfg->min_c / cfg->lsb_c);
+    vmax = sc_floor(cfg->max_c / cfg->lsb_c);
     if (vmin < (sc_real_t)COUNT_MIN) {
         vmin = (sc_real_t)COUNT_MIN;
     }
@@ -144,15 +105,34 @@ SC_COLD sc_status_t sc_thermal_init(sc_thermal_t *th, const sc_thermal_config_t 
     if (vmin > vmax) {
         return SC_E_ARG;
     }
+    (void)memset(k, 0, sizeof *k);
+    k->lsb_c = cfg->lsb_c;
+    k->r_c2 = meas_var(cfg->lsb_c, cfg->noise_c);
+    k->q = cfg->rate_psd;
+    k->p22_valid = cfg->rate_sigma_valid_c_s * cfg->rate_sigma_valid_c_s;
+    k->gap_us = cfg->gap_us;
+    k->stuck_us = cfg->stuck_us;
+    k->min_counts = (int16_t)(int32_t)vmin;
+    k->max_counts = (int16_t)(int32_t)vmax;
+    return SC_OK;
+}
+
+SC_COLD sc_status_t sc_thermal_init(sc_thermal_t *th, const sc_thermal_config_t *cfg)
+{
+    sc_thermal_config_t def;
+    sc_thermal_consts_t k;
+    if (th == NULL) {
+        return SC_E_ARG;
+    }
+    if (cfg == NULL) {
+        (void)sc_thermal_config_default(&def);
+        cfg = &def;
+    }
+    if (sc_thermal_consts(cfg, &k) != SC_OK) {
+        return SC_E_ARG;
+    }
     (void)memset(th, 0, sizeof *th);
-    th->lsb_c = cfg->lsb_c;
-    th->r_c2 = meas_var(cfg->lsb_c, cfg->noise_c);
-    th->q = cfg->rate_psd;
-    th->p22_valid = cfg->rate_sigma_valid_c_s * cfg->rate_sigma_valid_c_s;
-    th->gap_us = cfg->gap_us;
-    th->stuck_us = cfg->stuck_us;
-    th->min_counts = (int16_t)(int32_t)vmin;
-    th->max_counts = (int16_t)(int32_t)vmax;
+    th->k = k;
     th->flags = u8(cfg->noise_c >= SC_R(0.5) * cfg->lsb_c ? G_DITHER : 0u);
     return SC_OK;
 }
@@ -195,7 +175,7 @@ static void start(sc_thermal_t *th, sc_thermal_channel_t *c)
     }
     c->t_rel_c = SC_R(0.0);
     c->rate_c_s = SC_R(0.0);
-    c->p11 = th->r_c2;
+    c->p11 = th->k.r_c2;
     c->p12 = SC_R(0.0);
     c->p22 = SC_THERMAL_RATE_SIGMA0 * SC_THERMAL_RATE_SIGMA0;
     c->age_us = 0;
@@ -209,7 +189,7 @@ static int must_move(const sc_thermal_t *th, const sc_thermal_channel_t *c)
         return 1;
     }
     moved = sc_fabs(c->run_rate_c_s) * (sc_real_t)c->run_us * US_TO_S;
-    return moved >= SC_R(2.0) * th->lsb_c;
+    return moved >= SC_R(2.0) * th->k.lsb_c;
 }
 
 SC_COLD sc_status_t sc_thermal_update(sc_thermal_t *th, int64_t utime_us,
@@ -224,12 +204,12 @@ SC_COLD sc_status_t sc_thermal_update(sc_thermal_t *th, int64_t utime_us,
     }
     if ((th->flags & G_STARTED) != 0u) {
         int64_t d;
-        (void)time_diff(utime_us, th->t_us, &d); /* saturated if it overflows: still > gap */
+        d = sc_time_diff_us(utime_us, th->t_us); /* saturated: still > gap */
         if (utime_us <= th->t_us) {
             th->stats.rej_time++;
             return SC_E_REJECTED;
         }
-        if (d > (int64_t)th->gap_us) {
+        if (d > (int64_t)th->k.gap_us) {
             th->stats.gaps++;
             for (i = 0; i < SC_THERMAL_NCH; i++) {
                 th->ch[i].flags = u8(th->ch[i].flags & ~F_LIVE);
@@ -247,9 +227,9 @@ SC_COLD sc_status_t sc_thermal_update(sc_thermal_t *th, int64_t utime_us,
         sc_thermal_channel_t *c = &th->ch[i];
         const int16_t n = counts[i];
         if ((c->flags & F_LIVE) && dt_us > 0) {
-            predict(c, th->q, (sc_real_t)dt_us * US_TO_S);
+            predict(c, th->k.q, (sc_real_t)dt_us * US_TO_S);
             c->age_us = sat_add(c->age_us, dt_us);
-            if (c->age_us > th->gap_us) {
+            if (c->age_us > th->k.gap_us) {
                 c->flags = u8(c->flags & ~F_LIVE); /* outage: restart later */
             }
         }
@@ -257,7 +237,7 @@ SC_COLD sc_status_t sc_thermal_update(sc_thermal_t *th, int64_t utime_us,
             th->stats.rej_flagged++;
             continue;
         }
-        if (n == INT16_MIN || n == INT16_MAX || n < th->min_counts || n > th->max_counts) {
+        if (n == INT16_MIN || n == INT16_MAX || n < th->k.min_counts || n > th->k.max_counts) {
             th->stats.rej_absurd++;
             continue;
         }
@@ -266,14 +246,14 @@ SC_COLD sc_status_t sc_thermal_update(sc_thermal_t *th, int64_t utime_us,
         } else {
             if ((c->flags & F_LIVE) != 0u) {
                 /* move the origin of T to the new count (exact integer) */
-                c->t_rel_c -= (sc_real_t)((int32_t)n - (int32_t)c->last_counts) * th->lsb_c;
+                c->t_rel_c -= (sc_real_t)((int32_t)n - (int32_t)c->last_counts) * th->k.lsb_c;
             }
             c->last_counts = n;
             c->run_us = 0;
             c->run_rate_c_s = (c->flags & F_LIVE) ? c->rate_c_s : SC_R(0.0);
             c->flags = u8((c->flags | F_HAVE_COUNT) & ~F_STUCK);
         }
-        if (!(c->flags & F_STUCK) && c->run_us >= th->stuck_us && must_move(th, c)) {
+        if (!(c->flags & F_STUCK) && c->run_us >= th->k.stuck_us && must_move(th, c)) {
             c->flags = u8((c->flags | F_STUCK) & ~F_LIVE);
             th->stats.stuck_events++;
         }
@@ -282,7 +262,7 @@ SC_COLD sc_status_t sc_thermal_update(sc_thermal_t *th, int64_t utime_us,
             continue;
         }
         if ((c->flags & F_LIVE) != 0u) {
-            measure(c, th->r_c2);
+            measure(c, th->k.r_c2);
             c->age_us = 0;
         } else {
             start(th, c);
@@ -313,19 +293,19 @@ SC_COLD sc_status_t sc_thermal_query(const sc_thermal_t *th, int64_t t_us, sc_th
     if (!(th->flags & G_STARTED)) {
         return SC_E_STATE;
     }
-    (void)time_diff(t_us, th->t_us, &d); /* saturated if it overflows: refused below */
-    if (d > (int64_t)th->gap_us || d < -(int64_t)th->gap_us) {
+    d = sc_time_diff_us(t_us, th->t_us); /* saturated: refused below */
+    if (d > (int64_t)th->k.gap_us || d < -(int64_t)th->k.gap_us) {
         return SC_E_STATE;
     }
     dtq = (sc_real_t)(int32_t)d * US_TO_S;
     for (i = 0; i < SC_THERMAL_NCH; i++) {
         const sc_thermal_channel_t *c = &th->ch[i];
         const int kind = i < 3 ? 0 : 1;
-        if ((c->flags & (F_LIVE | F_STUCK)) != F_LIVE || !(c->p22 <= th->p22_valid) ||
-            (int64_t)c->age_us + d > (int64_t)th->gap_us) {
+        if ((c->flags & (F_LIVE | F_STUCK)) != F_LIVE || !(c->p22 <= th->k.p22_valid) ||
+            (int64_t)c->age_us + d > (int64_t)th->k.gap_us) {
             continue;
         }
-        out->temp_c[i] = (sc_real_t)c->last_counts * th->lsb_c + c->t_rel_c + c->rate_c_s * dtq;
+        out->temp_c[i] = (sc_real_t)c->last_counts * th->k.lsb_c + c->t_rel_c + c->rate_c_s * dtq;
         out->rate_c_s[i] = c->rate_c_s;
         out->valid = u8(out->valid | (1u << (unsigned)i));
         sum_kind[kind] += out->temp_c[i];
@@ -366,3 +346,4 @@ SC_COLD sc_status_t sc_thermal_get_stats(const sc_thermal_t *th, sc_thermal_stat
     *out = th->stats;
     return SC_OK;
 }
+

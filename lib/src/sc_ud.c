@@ -20,77 +20,14 @@
  *
  * Cost: the inner loops of the production kernels (Bierman, structured
  * time update) are register-blocked -- two columns of U per sweep, three
- * rows of Phi per sweep -- and carry an unroll hint; the dense Thornton
- * path is the plain textbook loop nest (it is the reference).
+ * rows of Phi per sweep. They carry no unroll hint: on the Cortex-M4 it
+ * cost instructions (no cache, a cheap branch), and flash. The dense reference
+ * operations (factorisation of P, reconstruction, dense Thornton) are in
+ * lib/ref/sc_ud_ref.c: verification code, not linked into a firmware.
  */
-#include "sc_ud.h"
-#include "sc_math.h"
+#include "sc_ud_priv.h"
 #include "sc_attr.h"
 
-#define COL(u, j) ((u) + SC_UD_IDX(0, (j)))
-
-/* Unroll hint for the O(n^2) inner loops of the production kernels (GCC
- * and clang; other compilers get plain loops). Halves their loop-control
- * instructions; the compiler generates the remainder iteration. */
-#if defined(__GNUC__) && (__GNUC__ >= 8 || defined(__clang__))
-#define SC_UD_PRAGMA(x) _Pragma(#x)
-#define SC_UD_UNROLL2 SC_UD_PRAGMA(GCC unroll 2)
-#else
-#define SC_UD_UNROLL2
-#endif
-
-static int n_ok(int n)
-{
-    return n >= 1 && n <= SC_UD_NMAX;
-}
-
-static sc_status_t check_factor(const sc_ud_t *ud)
-{
-    if (ud == NULL) {
-        return SC_E_ARG;
-    }
-    return n_ok(ud->n) ? SC_OK : SC_E_DIM;
-}
-
-/* SC_OK if every D element is finite and > 0. */
-static sc_status_t check_d(const sc_ud_t *ud)
-{
-    int j;
-    for (j = 0; j < ud->n; j++) {
-        if (!sc_isfinite(ud->d[j])) {
-            return SC_E_NAN;
-        }
-        if (!(ud->d[j] > SC_R(0.0))) {
-            return SC_E_NOT_POSDEF;
-        }
-    }
-    return SC_OK;
-}
-
-/* SC_OK if the r noise variances are finite and >= 0 (r == 0: q unused). */
-static sc_status_t check_q(int r, const sc_real_t *q)
-{
-    int k;
-    for (k = 0; k < r; k++) {
-        if (!sc_isfinite(q[k])) {
-            return SC_E_NAN;
-        }
-        if (q[k] < SC_R(0.0)) {
-            return SC_E_ARG;
-        }
-    }
-    return SC_OK;
-}
-
-static sc_real_t dot(const sc_real_t *a, const sc_real_t *b, int len)
-{
-    sc_real_t s = SC_R(0.0);
-    int k;
-    for (k = 0; k < len; k++) {
-        s += a[k] * b[k];
-    }
-    return s;
-}
 
 /* ---- initialisation, factorisation, reconstruction ---------------------- */
 
@@ -121,109 +58,7 @@ SC_COLD sc_status_t sc_ud_init_diag(sc_ud_t *ud, int n, const sc_real_t *var)
     return SC_OK;
 }
 
-/*
- * Outer-product (right-looking) factorisation from the last column: with
- * the upper triangle of P copied into (u, d), for j = n-1 down to 1:
- * d_j = P_jj, U_kj = P_kj / d_j, and P := P - d_j u_j u_j^T on the leading
- * j x j block, where u_j is column j of U. Backward stable like Cholesky:
- * U D U^T equals P to about n eps |P| whatever the condition number, as long
- * as no pivot goes <= 0.
- */
-SC_COLD sc_status_t sc_ud_factor(sc_ud_t *ud, int n, const sc_real_t *P)
-{
-    int i, j, k;
-    if (ud == NULL || P == NULL) {
-        return SC_E_ARG;
-    }
-    if (!n_ok(n)) {
-        return SC_E_DIM;
-    }
-    for (i = 0; i < n; i++) {
-        for (j = i; j < n; j++) {
-            if (!sc_isfinite(P[i * n + j])) {
-                return SC_E_NAN;
-            }
-        }
-    }
-    for (j = 0; j < n; j++) {
-        sc_real_t *colj = COL(ud->u, j);
-        for (i = 0; i < j; i++) {
-            colj[i] = P[i * n + j];
-        }
-        ud->d[j] = P[j * n + j];
-    }
-    ud->n = n;
-    for (j = n - 1; j >= 0; j--) {
-        sc_real_t *colj = COL(ud->u, j);
-        sc_real_t dj = ud->d[j], inv;
-        if (!sc_isfinite(dj)) {
-            ud->n = 0;
-            return SC_E_NAN;
-        }
-        if (!(dj > SC_R(0.0))) {
-            ud->n = 0;
-            return SC_E_NOT_POSDEF;
-        }
-        inv = SC_R(1.0) / dj;
-        for (k = 0; k < j; k++) {
-            sc_real_t *colk = COL(ud->u, k);
-            sc_real_t beta = colj[k]; /* the reduced P_kj */
-            sc_real_t ukj = beta * inv;
-            colj[k] = ukj;
-            for (i = 0; i < k; i++) {
-                colk[i] -= beta * colj[i]; /* colj[i], i < k, is already U_ij */
-            }
-            ud->d[k] -= beta * ukj;
-        }
-    }
-    for (j = 0; j < SC_UD_NPACKED(n); j++) {
-        if (!sc_isfinite(ud->u[j])) {
-            ud->n = 0;
-            return SC_E_NAN;
-        }
-    }
-    return SC_OK;
-}
-
-SC_COLD sc_status_t sc_ud_to_cov(const sc_ud_t *ud, sc_real_t *P)
-{
-    sc_status_t st = check_factor(ud);
-    int n, i, j, k;
-    if (st != SC_OK) {
-        return st;
-    }
-    if (P == NULL) {
-        return SC_E_ARG;
-    }
-    n = ud->n;
-    for (i = 0; i < n * n; i++) {
-        P[i] = SC_R(0.0);
-    }
-    /* P = sum_j d_j u_j u_j^T, u_j = column j of U (u_jj = 1): upper part. */
-    for (j = 0; j < n; j++) {
-        const sc_real_t *col = COL(ud->u, j);
-        sc_real_t dj = ud->d[j];
-        for (i = 0; i < j; i++) {
-            sc_real_t a = dj * col[i];
-            for (k = i; k < j; k++) {
-                P[i * n + k] += a * col[k];
-            }
-            P[i * n + j] += a;
-        }
-        P[j * n + j] += dj;
-    }
-    for (i = 0; i < n; i++) {
-        for (k = i; k < n; k++) {
-            if (!sc_isfinite(P[i * n + k])) {
-                return SC_E_NAN;
-            }
-            P[k * n + i] = P[i * n + k];
-        }
-    }
-    return SC_OK;
-}
-
-sc_status_t sc_ud_variances(const sc_ud_t *ud, sc_real_t *var)
+SC_COLD sc_status_t sc_ud_variances(const sc_ud_t *ud, sc_real_t *var)
 {
     sc_status_t st = check_factor(ud);
     int i, j;
@@ -251,7 +86,7 @@ sc_status_t sc_ud_variances(const sc_ud_t *ud, sc_real_t *var)
     return SC_OK;
 }
 
-sc_status_t sc_ud_variance(const sc_ud_t *ud, int k, sc_real_t *var)
+SC_COLD sc_status_t sc_ud_variance(const sc_ud_t *ud, int k, sc_real_t *var)
 {
     sc_status_t st = check_factor(ud);
     sc_real_t v;
@@ -356,7 +191,6 @@ sc_status_t sc_ud_bierman_update(sc_ud_t *ud, sc_real_t *x, const sc_real_t *h,
         const sc_real_t *c1 = col + j; /* column j + 1 */
         const sc_real_t hj = h[j];
         sc_real_t s0 = hj, s1 = h[j + 1] + c1[j] * hj;
-        SC_UD_UNROLL2
         for (i = 0; i < j; i++) {
             const sc_real_t hi = h[i];
             s0 += col[i] * hi;
@@ -406,7 +240,6 @@ sc_status_t sc_ud_bierman_update(sc_ud_t *ud, sc_real_t *x, const sc_real_t *h,
         sc_real_t *c1 = col + j; /* column j + 1 */
         const sc_real_t f0 = f[j], k0 = kc[j], f1 = f[j + 1], k1 = kc[j + 1];
         sc_real_t u1;
-        SC_UD_UNROLL2
         for (i = 0; i < j; i++) {
             const sc_real_t u0 = col[i] - f0 * kc[i];
             const sc_real_t ci = kc[i] + k0 * u0;
@@ -459,8 +292,8 @@ sc_status_t sc_ud_bierman_update(sc_ud_t *ud, sc_real_t *x, const sc_real_t *h,
  * U_ij = <w_i, w_j>_dw / d_j, w_i -= U_ij w_j. u (packed) and d are outputs;
  * v is scratch of length cols. W is destroyed.
  */
-SC_COLD static sc_status_t mwgs(sc_real_t *w, int rows, int cols, const sc_real_t *dw,
-                        sc_real_t *v, sc_real_t *u, sc_real_t *d)
+SC_COLD sc_status_t sc_ud_mwgs(sc_real_t *w, int rows, int cols, const sc_real_t *dw,
+                           sc_real_t *v, sc_real_t *u, sc_real_t *d)
 {
     int i, j, k;
     for (j = rows - 1; j >= 0; j--) {
@@ -492,64 +325,6 @@ SC_COLD static sc_status_t mwgs(sc_real_t *w, int rows, int cols, const sc_real_
         if (!sc_isfinite(u[k])) {
             return SC_E_NAN;
         }
-    }
-    return SC_OK;
-}
-
-/* ---- dense Thornton time update ----------------------------------------- */
-
-SC_COLD sc_status_t sc_ud_thornton(sc_ud_t *ud, const sc_real_t *phi, int r,
-                           const sc_real_t *G, const sc_real_t *q,
-                           sc_ud_dense_ws_t *ws)
-{
-    sc_status_t st = check_factor(ud);
-    int n, nc, i, j, k;
-    if (st != SC_OK) {
-        return st;
-    }
-    if (phi == NULL || ws == NULL) {
-        return SC_E_ARG;
-    }
-    if (r < 0 || r > SC_UD_RMAX) {
-        return SC_E_DIM;
-    }
-    if (r > 0 && (G == NULL || q == NULL)) {
-        return SC_E_ARG;
-    }
-    st = check_q(r, q);
-    if (st != SC_OK) {
-        return st;
-    }
-    n = ud->n;
-    nc = n + r;
-    /* W = [Phi U | G]: (Phi U)(i, j) = Phi(i, j) + sum_{k<j} Phi(i, k) U(k, j). */
-    for (i = 0; i < n; i++) {
-        const sc_real_t *prow = phi + i * n;
-        sc_real_t *wi = ws->w + i * nc;
-        for (j = 0; j < n; j++) {
-            wi[j] = prow[j] + dot(prow, COL(ud->u, j), j);
-        }
-        for (k = 0; k < r; k++) {
-            wi[n + k] = G[i * r + k];
-        }
-    }
-    for (j = 0; j < n; j++) {
-        ws->dw[j] = ud->d[j];
-    }
-    for (k = 0; k < r; k++) {
-        ws->dw[n + k] = q[k];
-    }
-    /* Non-finite phi, G or U reach some row of W, and every row is a pivot
-     * of the MWGS, whose d_j check catches them. */
-    st = mwgs(ws->w, n, nc, ws->dw, ws->v, ws->u, ws->d);
-    if (st != SC_OK) {
-        return st;
-    }
-    for (k = 0; k < SC_UD_NPACKED(n); k++) {
-        ud->u[k] = ws->u[k];
-    }
-    for (j = 0; j < n; j++) {
-        ud->d[j] = ws->d[j];
     }
     return SC_OK;
 }
@@ -599,8 +374,7 @@ static sc_real_t top_rows_of_phi_u(const sc_real_t *phi_top, int m, int n,
         const sc_real_t *a0 = phi_top + i * n, *a1 = a0 + n, *a2 = a1 + n;
         for (J = 0, col = u; J < n; col = &col[J], J++) {
             sc_real_t s0 = a0[J], s1 = a1[J], s2 = a2[J];
-            SC_UD_UNROLL2
-            for (k = 0; k < J; k++) {
+                for (k = 0; k < J; k++) {
                 const sc_real_t c = col[k];
                 s0 += a0[k] * c;
                 s1 += a1[k] * c;
@@ -669,7 +443,7 @@ sc_status_t sc_ud_time_update_structured(sc_ud_t *ud, int m, const sc_real_t *ph
     for (k = 0; k < r; k++) {
         ws->dw[m + k] = q[k];
     }
-    st = mwgs(ws->w, m, nc, ws->dw, ws->v, ws->ua, ws->da);
+    st = sc_ud_mwgs(ws->w, m, nc, ws->dw, ws->v, ws->ua, ws->da);
     if (st != SC_OK) {
         return st;
     }
@@ -709,7 +483,7 @@ sc_status_t sc_ud_time_update_structured(sc_ud_t *ud, int m, const sc_real_t *ph
  * unconditionally stable. A zero v_j changes nothing in column j (beta = 0,
  * c unchanged) and is skipped. v is destroyed.
  */
-static sc_status_t agee_turner(sc_ud_t *ud, sc_real_t c, sc_real_t *v, int jtop)
+SC_COLD sc_status_t sc_ud_agee_turner(sc_ud_t *ud, sc_real_t c, sc_real_t *v, int jtop)
 {
     int i, j;
     for (j = jtop; j >= 0 && c > SC_R(0.0); j--) {
@@ -741,40 +515,7 @@ static sc_status_t agee_turner(sc_ud_t *ud, sc_real_t c, sc_real_t *v, int jtop)
     return SC_OK;
 }
 
-sc_status_t sc_ud_rank1_update(sc_ud_t *ud, sc_real_t c, const sc_real_t *v)
-{
-    sc_real_t w[SC_UD_NMAX];
-    sc_status_t st = check_factor(ud);
-    int j, jtop = -1;
-    if (st != SC_OK) {
-        return st;
-    }
-    if (v == NULL) {
-        return SC_E_ARG;
-    }
-    if (!sc_isfinite(c)) {
-        return SC_E_NAN;
-    }
-    if (c < SC_R(0.0)) {
-        return SC_E_ARG;
-    }
-    for (j = 0; j < ud->n; j++) {
-        if (!sc_isfinite(v[j])) {
-            return SC_E_NAN;
-        }
-        w[j] = v[j];
-        if (v[j] != SC_R(0.0)) {
-            jtop = j;
-        }
-    }
-    st = check_d(ud);
-    if (st != SC_OK || c == SC_R(0.0)) {
-        return st;
-    }
-    return agee_turner(ud, c, w, jtop);
-}
-
-sc_status_t sc_ud_add_diag(sc_ud_t *ud, int k, sc_real_t q)
+SC_COLD sc_status_t sc_ud_add_diag(sc_ud_t *ud, int k, sc_real_t q)
 {
     sc_real_t w[SC_UD_NMAX];
     sc_status_t st = check_factor(ud);
@@ -816,10 +557,10 @@ sc_status_t sc_ud_add_diag(sc_ud_t *ud, int k, sc_real_t q)
         ud->n = 0;
         return SC_E_NAN;
     }
-    return agee_turner(ud, beta * dk, w, k - 1);
+    return sc_ud_agee_turner(ud, beta * dk, w, k - 1);
 }
 
-sc_status_t sc_ud_shear(sc_ud_t *ud, sc_real_t *x, int i, int m, sc_real_t k)
+SC_COLD sc_status_t sc_ud_shear(sc_ud_t *ud, sc_real_t *x, int i, int m, sc_real_t k)
 {
     int j;
     if (ud == NULL || x == NULL) {
@@ -913,7 +654,7 @@ sc_status_t sc_ud_cov_leading(const sc_ud_t *ud, int k, sc_real_t *P)
     return SC_OK;
 }
 
-sc_status_t sc_ud_transform_leading(sc_ud_t *ud, int k, const sc_real_t *A)
+SC_COLD sc_status_t sc_ud_transform_leading(sc_ud_t *ud, int k, const sc_real_t *A)
 {
     sc_real_t nd0, nd1 = SC_R(0.0), nu01 = SC_R(0.0), sum = SC_R(0.0);
     int col;

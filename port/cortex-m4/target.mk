@@ -52,7 +52,7 @@ T_QEMU := $(QEMU) -M mps2-an386 -nographic -icount shift=0
 T_OPTS := O2 Os
 define T_LIB_RULES
 T_LIB_OBJ_$(1) := $$(patsubst lib/src/%.c,$(T)/$(1)/lib/%.o,$$(LIB_SRC))
-$(T)/$(1)/lib/%.o: lib/src/%.c $$(wildcard lib/include/*.h) | $(T)/$(1)/lib
+$(T)/$(1)/lib/%.o: lib/src/%.c $$(wildcard lib/include/*.h) $$(wildcard lib/src/*.h) | $(T)/$(1)/lib
 	$$(T_CC) $$(T_CPPFLAGS) $$(T_LIBFLAGS) -$(1) -c $$< -o $$@
 $(T)/$(1)/libselfcal.a: $$(T_LIB_OBJ_$(1))
 	rm -f $$@
@@ -61,6 +61,13 @@ $(T)/$(1)/lib:
 	mkdir -p $$@
 endef
 $(foreach o,$(T_OPTS),$(eval $(call T_LIB_RULES,$(o))))
+
+# the dense reference operations (lib/ref), for the test images only
+T_REF_OBJ := $(patsubst lib/ref/%.c,$(T)/ref/%.o,$(REF_SRC))
+$(T)/ref/%.o: lib/ref/%.c $(wildcard lib/include/*.h) $(wildcard lib/src/*.h) | $(T)/ref
+	$(T_CC) $(T_CPPFLAGS) -Ilib/src $(T_LIBFLAGS) -O2 -c $< -o $@
+$(T)/ref:
+	mkdir -p $@
 
 T_LIB := $(T)/libselfcal.a
 $(T_LIB): $(T)/O2/libselfcal.a
@@ -82,8 +89,8 @@ $(T)/tests/%.o: tests/target/%.c $(wildcard tests/target/*.h) port/cortex-m4/por
 	$(T_CC) $(T_CPPFLAGS) $(T_APPFLAGS) -c $< -o $@
 
 T_TEST_ELF := $(T)/tt_main.elf
-$(T_TEST_ELF): $(T_TT_OBJ) $(T_PORT_OBJ) $(T)/O2/libselfcal.a port/cortex-m4/mps2_an386.ld
-	$(T_CC) $(T_LDFLAGS) -Wl,-Map=$(T)/tt_main.map $(T_TT_OBJ) $(T_PORT_OBJ) \
+$(T_TEST_ELF): $(T_TT_OBJ) $(T_PORT_OBJ) $(T_REF_OBJ) $(T)/O2/libselfcal.a port/cortex-m4/mps2_an386.ld
+	$(T_CC) $(T_LDFLAGS) -Wl,-Map=$(T)/tt_main.map $(T_TT_OBJ) $(T_PORT_OBJ) $(T_REF_OBJ) \
 	    $(T)/O2/libselfcal.a -lm -lc -lgcc -o $@
 
 # the bench firmware, at both optimisation levels
@@ -91,15 +98,15 @@ define T_BENCH_RULES
 $(T)/$(1)/bench_target.o: bench/bench_target.c tests/target/e2e_format.h \
                           $$(wildcard lib/include/*.h) | $(T)/$(1)/lib
 	$$(T_CC) $$(T_CPPFLAGS) $$(T_APPFLAGS) -c $$< -o $$@
-$(T)/bench_target_$(1).elf: $(T)/$(1)/bench_target.o $$(T_PORT_OBJ) $(T)/$(1)/libselfcal.a \
+$(T)/bench_target_$(1).elf: $(T)/$(1)/bench_target.o $$(T_PORT_OBJ) $$(T_REF_OBJ) $(T)/$(1)/libselfcal.a \
                             port/cortex-m4/mps2_an386.ld
-	$$(T_CC) $$(T_LDFLAGS) $(T)/$(1)/bench_target.o $$(T_PORT_OBJ) $(T)/$(1)/libselfcal.a \
+	$$(T_CC) $$(T_LDFLAGS) $(T)/$(1)/bench_target.o $$(T_PORT_OBJ) $$(T_REF_OBJ) $(T)/$(1)/libselfcal.a \
 	    -lm -lc -lgcc -o $$@
 endef
 $(foreach o,$(T_OPTS),$(eval $(call T_BENCH_RULES,$(o))))
 T_BENCH_ELF := $(foreach o,$(T_OPTS),$(T)/bench_target_$(o).elf)
 
-$(T)/port $(T)/tests $(T)/host-f32/lib $(T)/host-f32/sim $(T)/host-f32/support:
+$(T)/port $(T)/tests $(T)/host-f32/lib $(T)/host-f32/ref $(T)/host-f32/sim $(T)/host-f32/support:
 	mkdir -p $@
 
 # ---- the host float32 build: the e2e generator and the host side of the bench --
@@ -107,12 +114,15 @@ $(T)/port $(T)/tests $(T)/host-f32/lib $(T)/host-f32/sim $(T)/host-f32/support:
 # of its own so that it never races with the host builds.
 T_HF := $(T)/host-f32
 T_HF_FLAGS := -O2 -g
-T_HF_LIB_OBJ := $(patsubst lib/src/%.c,$(T_HF)/lib/%.o,$(LIB_SRC))
+T_HF_LIB_OBJ := $(patsubst lib/src/%.c,$(T_HF)/lib/%.o,$(LIB_SRC)) \
+                $(patsubst lib/ref/%.c,$(T_HF)/ref/%.o,$(REF_SRC))
 T_HF_SIM_OBJ := $(patsubst tools/sim/%.c,$(T_HF)/sim/%.o,$(SIM_SRC))
 T_HF_SUP_OBJ := $(patsubst tests/support/%.c,$(T_HF)/support/%.o,$(TEST_SUPPORT_SRC))
 T_HF_OBJ := $(T_HF_SUP_OBJ) $(T_HF_SIM_OBJ) $(T_HF)/libselfcal.a
-$(T_HF)/lib/%.o: lib/src/%.c $(wildcard lib/include/*.h) | $(T_HF)/lib
+$(T_HF)/lib/%.o: lib/src/%.c $(wildcard lib/include/*.h) $(wildcard lib/src/*.h) | $(T_HF)/lib
 	$(HOST_CC) $(T_INC) -DSC_REAL_DOUBLE=0 $(TARGET_DEFS) $(STRICT) $(T_HF_FLAGS) -c $< -o $@
+$(T_HF)/ref/%.o: lib/ref/%.c $(wildcard lib/include/*.h) $(wildcard lib/src/*.h) | $(T_HF)/ref
+	$(HOST_CC) $(T_INC) -Ilib/src -DSC_REAL_DOUBLE=0 $(TARGET_DEFS) $(STRICT) $(T_HF_FLAGS) -c $< -o $@
 $(T_HF)/libselfcal.a: $(T_HF_LIB_OBJ)
 	rm -f $@
 	ar rcs $@ $^

@@ -55,7 +55,7 @@ echo "  (outside the library it calls: $libfns)"
 
 # sizeof of the instance and friends, read back as symbol sizes
 cat >"$tmp/sizes.c" <<'EOC'
-#include "sc_calib.h"
+#include "sc_instance.h"
 #include "sc_store.h"
 char size_sc_calib_t[sizeof(sc_calib_t)] = {1};
 char size_sc_config_t[sizeof(sc_config_t)] = {1};

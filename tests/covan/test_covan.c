@@ -152,12 +152,12 @@ static void release(dense_t *d, const sc_calib_t *cal, const double *phi)
 {
     static const int gam_r[6] = {0, 1, 1, 2, 2, 2};
     static const int gam_c[6] = {0, 0, 1, 0, 1, 2};
-    const double gm = (double)cal->cfg.gravity * 1e-3;
+    const double gm = (double)sc_inspect(cal)->cfg.gravity * 1e-3;
     const double kg = (double)sc_state_info(SC_X_ACC_GAMMA)->si_per_unit
                       / (double)sc_state_info(SC_X_ACC_BIAS)->si_per_unit;
-    const sc_model_acc_t *a = &cal->acc_latched;
+    const sc_model_acc_t *a = &sc_inspect(cal)->acc_latched;
     const double cs = cos(d->psi), sn = sin(d->psi);
-    const double p0 = (double)cal->x[0], p1 = (double)cal->x[1];
+    const double p0 = (double)sc_inspect(cal)->x[0], p1 = (double)sc_inspect(cal)->x[1];
     double xs[2], dx[2], v[3], eh[3], q[3] = {0.0, 0.0, 0.0};
     int i, k, m;
     /* before the turn: x = R(psi) x_post; before the subtraction: + x_pre */
@@ -179,7 +179,7 @@ static void release(dense_t *d, const sc_calib_t *cal, const double *phi)
     }
     for (m = 0; m < 6; m++) {
         const int r = SC_X_ACC_BIAS + gam_r[m], g = SC_X_ACC_GAMMA + m, j = gam_c[m];
-        const double xg = (double)cal->x[g];
+        const double xg = (double)sc_inspect(cal)->x[g];
         shear(d, r, g, -eh[j] * kg);
         if (d->e_unres[j] - v[j] > 0.0) {
             q[gam_r[m]] += (d->P[g * N + g] + xg * xg) * kg * kg * (d->e_unres[j] - v[j]);
@@ -198,35 +198,35 @@ static void hook(void *user, const sc_calib_t *cal, int post)
     if (!post) {
         if (!d->init) {
             sc_real_t P[N * N];
-            assert_int_equal(sc_ud_to_cov(&cal->ud, P), SC_OK);
+            assert_int_equal(sc_ud_to_cov(&sc_inspect(cal)->ud, P), SC_OK);
             for (i = 0; i < N * N; i++) {
                 d->P[i] = (double)P[i];
             }
             d->init = 1;
         }
-        d->before = cal->cnt;
-        d->psi = cal->att_applied ? (double)cal->x[SC_X_ATT + 2] * 1e-3 : 0.0;
-        d->att_applied = cal->att_applied;
+        d->before = sc_inspect(cal)->cnt;
+        d->psi = sc_inspect(cal)->att_applied ? (double)sc_inspect(cal)->x[SC_X_ATT + 2] * 1e-3 : 0.0;
+        d->att_applied = sc_inspect(cal)->att_applied;
         for (i = 0; i < N; i++) {
-            d->x_pre[i] = (double)cal->x[i];
+            d->x_pre[i] = (double)sc_inspect(cal)->x[i];
         }
         return;
     }
     {
-        const sc_model_rows_t *o = &cal->rows;
-        const unsigned used = cal->cnt.meas_used - d->before.meas_used;
-        const unsigned rej = cal->cnt.meas_rejected - d->before.meas_rejected;
-        const unsigned num = cal->cnt.numeric_errors - d->before.numeric_errors;
+        const sc_model_rows_t *o = &sc_inspect(cal)->rows;
+        const unsigned used = sc_inspect(cal)->cnt.meas_used - d->before.meas_used;
+        const unsigned rej = sc_inspect(cal)->cnt.meas_rejected - d->before.meas_rejected;
+        const unsigned num = sc_inspect(cal)->cnt.numeric_errors - d->before.numeric_errors;
         double phi[3 * N], h[N];
         sc_real_t var[N];
-        if (cal->cnt.cycles == d->before.cycles) {
+        if (sc_inspect(cal)->cnt.cycles == d->before.cycles) {
             d->bad++; /* sc_step failed before the time update */
             return;
         }
         if (rej != 0 || num != 0) {
             d->bad++;
         }
-        d->deferred += cal->cnt.meas_deferred - d->before.meas_deferred;
+        d->deferred += sc_inspect(cal)->cnt.meas_deferred - d->before.meas_deferred;
         for (i = 0; i < 3 * N; i++) {
             phi[i] = (double)o->phi_top[i];
         }
@@ -257,13 +257,13 @@ static void hook(void *user, const sc_calib_t *cal, int post)
             }
         }
         d->steps++;
-        assert_int_equal(sc_ud_variances(&cal->ud, var), SC_OK);
+        assert_int_equal(sc_ud_variances(&sc_inspect(cal)->ud, var), SC_OK);
         for (i = 0; i < N; i++) {
             const double su = sqrt((double)var[i]), sd = sqrt(d->P[i * N + i]);
             const double rel = fabs(su - sd) / sd;
             if (!(rel <= d->max_rel)) {
                 d->max_rel = rel;
-                d->max_at_cycle = (int)cal->cnt.cycles;
+                d->max_at_cycle = (int)sc_inspect(cal)->cnt.cycles;
                 d->max_state = i;
             }
         }

@@ -15,6 +15,7 @@
 #include <string.h>
 #include "ht_util.h"
 #include "hs_config.h"
+#include "sc_params.h"
 
 #define DEGH 4.84813681109536e-6
 #define MG 9.80665e-3

@@ -61,10 +61,10 @@ int main(int argc, char **argv)
             if (sc_pending(&cal)) {
                 (void)sc_step(&cal);
                 cycles++;
-                for (i = 0; i < cal.ud.n; i++) {
-                    const double d = (double)cal.ud.d[i];
-                    if (!(isfinite(d) && d > 0.0) || !isfinite((double)cal.x[i])
-                        || !isfinite((double)cal.p[i])) {
+                for (i = 0; i < sc_inspect(&cal)->ud.n; i++) {
+                    const double d = (double)sc_inspect(&cal)->ud.d[i];
+                    if (!(isfinite(d) && d > 0.0) || !isfinite((double)sc_inspect(&cal)->x[i])
+                        || !isfinite((double)sc_inspect(&cal)->p[i])) {
                         bad++;
                     } else {
                         dmin = d < dmin ? d : dmin;

@@ -22,10 +22,10 @@ static void assert_healthy(const sc_calib_t *c)
     sc_real_t var[SC_UD_NMAX];
     static sc_result_t r;
     int i;
-    assert_int_equal(c->ud.n, SC_N_STATES);
-    assert_int_equal(sc_ud_variances(&c->ud, var), SC_OK);
-    for (i = 0; i < c->ud.n; i++) {
-        assert_true(isfinite((double)c->ud.d[i]) && c->ud.d[i] > 0);
+    assert_int_equal(sc_inspect(c)->ud.n, SC_N_STATES);
+    assert_int_equal(sc_ud_variances(&sc_inspect(c)->ud, var), SC_OK);
+    for (i = 0; i < sc_inspect(c)->ud.n; i++) {
+        assert_true(isfinite((double)sc_inspect(c)->ud.d[i]) && sc_inspect(c)->ud.d[i] > 0);
         assert_true(isfinite((double)var[i]) && var[i] > 0);
     }
     assert_int_equal(sc_get_result(c, &r), SC_OK);
@@ -100,7 +100,7 @@ static void api_run(int n)
 
 static const sc_counters_t *api_cnt(void)
 {
-    return &A.c.cnt;
+    return &sc_inspect(&A.c)->cnt;
 }
 
 /* the unit aligned and calibrating: 15 s static */
@@ -108,7 +108,7 @@ static void api_running(void)
 {
     api_start();
     api_run(1500);
-    assert_int_equal(A.c.phase, SC_PHASE_RUNNING);
+    assert_int_equal(sc_inspect(&A.c)->phase, SC_PHASE_RUNNING);
 }
 
 static void test_A01_lost_single_sample_is_bridged_and_counted(void **state)
@@ -147,7 +147,7 @@ static void test_A03_lost_burst_beyond_max_bridge_realigns(void **state)
     assert_int_equal(api_cnt()->lost, 50);
     assert_int_equal(api_cnt()->bridged, 0);
     assert_int_equal(api_cnt()->realignments, 1);
-    assert_int_equal(A.c.phase, SC_PHASE_RUNNING);
+    assert_int_equal(sc_inspect(&A.c)->phase, SC_PHASE_RUNNING);
     assert_healthy(&A.c);
 }
 
@@ -205,14 +205,14 @@ static void test_A07_time_jump_forward_uses_nominal_dt(void **state)
     double d0;
     (void)state;
     api_running();
-    d0 = (double)A.c.duration_s;
+    d0 = (double)sc_inspect(&A.c)->duration_s;
     A.t += 5000000;
     api_run(100);
     assert_int_equal(api_cnt()->time_anomalies, 1);
     assert_int_equal(api_cnt()->lost, 0);
     assert_int_equal(api_cnt()->realignments, 0);
     /* 100 samples integrated over 1 s, not 6 s */
-    assert_true(fabs((double)A.c.duration_s - d0 - 1.0) < 2e-3); /* float: summed per sample */
+    assert_true(fabs((double)sc_inspect(&A.c)->duration_s - d0 - 1.0) < 2e-3); /* float: summed per sample */
     assert_healthy(&A.c);
 }
 
@@ -233,7 +233,7 @@ static void test_A08_stalled_clock_rejects_then_realigns(void **state)
     assert_int_equal(api_cnt()->rej_order, 20);
     assert_int_equal(api_cnt()->lost, 0); /* F2 fixed: rejected, not lost */
     assert_int_equal(api_cnt()->realignments, 1);
-    assert_int_equal(A.c.phase, SC_PHASE_RUNNING);
+    assert_int_equal(sc_inspect(&A.c)->phase, SC_PHASE_RUNNING);
     assert_healthy(&A.c);
 }
 

@@ -37,7 +37,7 @@ static void prior_term(const sc_calib_t *cal, const sc_config_t *cc, const doubl
     static sc_real_t P[SC_N_STATES * SC_N_STATES];
     double e0[SC_N_STATES];
     int a, b;
-    if (sc_ud_to_cov(&cal->ud, P) != SC_OK) {
+    if (sc_ud_to_cov(&sc_inspect(cal)->ud, P) != SC_OK) {
         return;
     }
     for (b = SC_N_NAV; b < SC_N_STATES; b++) {

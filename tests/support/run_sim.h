@@ -1,7 +1,7 @@
 /* run_sim.h - drive the library with the truth simulator (tests, benches). */
 #ifndef RUN_SIM_H
 #define RUN_SIM_H
-#include "sc_calib.h"
+#include "sc_instance.h" /* the inspection header: looks inside sc_calib_t */
 #include "sc_sim.h"
 
 typedef struct {

@@ -11,7 +11,7 @@
 #define E2E_FORMAT_H
 
 #include <stdint.h>
-#include "sc_calib.h"
+#include "sc_instance.h" /* the inspection header: looks inside sc_calib_t */
 
 #define E2E_MAGIC 0x45324553u      /* "SE2E" */
 #define E2E_REF_MAGIC 0x46455253u  /* "SREF" */

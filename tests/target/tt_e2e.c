@@ -21,7 +21,7 @@
 
 #define E2E_CALL(kind, c, stmt)                                      \
     do {                                                             \
-        const sc_phase_t before_ = (c)->phase;                       \
+        const sc_phase_t before_ = sc_inspect(c)->phase;                     \
         uint32_t ins_, stack_;                                       \
         const uint32_t sp_ = tt_sp();                                \
         tt_paint(sp_);                                               \
@@ -47,7 +47,7 @@ static void account(int kind, const sc_calib_t *c, sc_phase_t before, uint32_t i
     int k = kind == E2E_CALL_STEP ? K_STEP : kind == E2E_CALL_TEMP ? K_TEMP : K_IMU_RUN;
     if (kind == E2E_CALL_IMU) {
         if (before == SC_PHASE_WAIT_STATIC) {
-            k = c->phase == SC_PHASE_RUNNING ? K_IMU_ALIGNED : K_IMU_ALIGN;
+            k = sc_inspect(c)->phase == SC_PHASE_RUNNING ? K_IMU_ALIGNED : K_IMU_ALIGN;
         } else if (sc_pending(c)) {
             k = K_IMU_CLOSE;
         }

@@ -8,7 +8,7 @@
  * further; these show the same code computes the same things here.
  */
 #include "tt.h"
-#include "sc_calib.h"
+#include "sc_instance.h" /* the inspection header: looks inside sc_calib_t */
 #include "sc_math.h"
 
 #define NB 39 /* the bench and the filter size */

@@ -443,7 +443,7 @@ static void record(covan_out_t *out, sc_sim_t *sim, const sc_calib_t *cal, doubl
         r->rate_deg_s[0] = tt.rate[0] / SC_SIM_DEG;
         r->rate_deg_s[1] = tt.naxes > 1 ? tt.rate[1] / SC_SIM_DEG : 0.0;
     }
-    if (sc_ud_variances(&cal->ud, var) != SC_OK) {
+    if (sc_ud_variances(&sc_inspect(cal)->ud, var) != SC_OK) {
         for (i = 0; i < SC_N_STATES; i++) {
             var[i] = (sc_real_t)-1;
         }
@@ -515,11 +515,11 @@ int covan_run(const covan_opts_t *o, covan_out_t *out, covan_hook_t hook, void *
     for (i = 0; i < SC_N_PARAMS; i++) {
         out->sigma[i] = out->rec[out->n - 1].sigma[i];
     }
-    out->cnt = cal->cnt;
+    out->cnt = sc_inspect(cal)->cnt;
     {
         sc_real_t *P = malloc(sizeof(sc_real_t) * SC_N_STATES * SC_N_STATES);
         int j;
-        if (P != NULL && sc_ud_to_cov(&cal->ud, P) == SC_OK) {
+        if (P != NULL && sc_ud_to_cov(&sc_inspect(cal)->ud, P) == SC_OK) {
             for (i = 0; i < SC_N_PARAMS; i++) {
                 const int a = SC_N_NAV + i;
                 out->corr_with[i] = -1;

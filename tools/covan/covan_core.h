@@ -9,7 +9,7 @@
 #ifndef COVAN_CORE_H
 #define COVAN_CORE_H
 
-#include "sc_calib.h"
+#include "sc_instance.h" /* the inspection header: looks inside sc_calib_t */
 #include "sc_sim.h"
 #include <stdio.h>
 

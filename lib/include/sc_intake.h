@@ -1,0 +1,112 @@
+/*
+ * sc_intake.h - the first stage of the data flow: every IMU sample is
+ * checked here before anything integrates it (sequence, time stamp, status
+ * flags, plausibility), and rest is detected here for the alignment.
+ *
+ * sc_intake_check is pure in the sense that matters for testing and
+ * fuzzing: it reads only its own state, the configuration and the sample,
+ * and writes only its own
+ * state, the intake counters and a verdict, and never touches the filter.
+ * The orchestrator (sc_calib.c) acts on the verdict: it integrates the
+ * sample, bridges a short gap with the verdict's increments, or restarts
+ * the alignment after a long one.
+ *
+ * Time. All differences of utime are computed saturating (sc_time_diff_us,
+ * sc_math.h),
+ * so no pair of int64 time stamps overflows; a step that disagrees with the
+ * nominal period by more than half a period is a time anomaly (counted,
+ * the nominal period used instead).
+ *
+ * Rest detection works on blocks of `block_len` samples (0.1 s). A block is
+ * at rest when its mean rate is below rate_thr, its mean specific force
+ * within g_tol of gravity, and its mean specific force differs from the
+ * previous block's by less than jitter_thr. Once `blocks_needed`
+ * consecutive blocks are at rest, the integer sums of the run give the mean
+ * raw rate and specific force exactly (int64 counts) for the alignment.
+ *
+ * Cost: sc_intake_check is a few comparisons; sc_rest_push a few integer
+ * adds per sample and about 40 flops per block.
+ */
+#ifndef SC_INTAKE_H
+#define SC_INTAKE_H
+
+#include <stdbool.h>
+#include "sc_calib.h"
+
+typedef struct {
+    int64_t last_utime_us;           /* the last good sample */
+    int64_t t0_us;                   /* the first good sample */
+    int32_t last_seq;
+    int32_t rej_since_good;          /* rejected samples since the last good one */
+    int32_t last_dth[3], last_dv[3]; /* last good sample, for bridging */
+    int32_t nominal_dt_us;           /* 1 / sample_rate_hz */
+    int32_t max_dth_counts, max_dv_counts; /* plausibility limits per sample */
+    bool have_last;                  /* last_* hold a good sample */
+} sc_intake_t;
+
+/* What the orchestrator must do with an accepted sample (the bridging
+ * fields are set only when bridge_n > 0). */
+typedef struct {
+    int32_t dt_us;          /* the sample's period (nominal if its step was absurd) */
+    int32_t first;          /* 1: the first good sample: it only starts the clock */
+    int32_t bridge_n;       /* missing samples before it to bridge (0: none) */
+    int32_t restart;        /* 1: a gap too long to bridge: the attitude is lost */
+    int64_t prev_utime_us;  /* the previous good sample's time (bridging starts there) */
+    int32_t bth[3], bv[3];  /* the bridged samples' increments, counts */
+    sc_real_t bridge_dmax;  /* largest rate change over the gap, rad per sample */
+} sc_intake_verdict_t;
+
+/* Limits from a validated configuration (sc_config_check). */
+void sc_intake_init(sc_intake_t *in, const sc_config_t *cfg);
+
+/* Checks one sample against the intake state and the (validated)
+ * configuration it was initialised with. SC_OK: accepted, *v says what to
+ * do; SC_E_REJECTED: rejected and counted in cnt (duplicate, order, status,
+ * range); the intake counters samples, used, lost, time_anomalies are kept
+ * here too. */
+sc_status_t sc_intake_check(sc_intake_t *in, const sc_config_t *cfg, sc_counters_t *cnt,
+                            int64_t utime_us, int32_t seq,
+                            const int32_t dtheta_counts[3], const int32_t dv_counts[3],
+                            uint32_t status, sc_intake_verdict_t *v);
+
+/* Rest detection. */
+typedef struct {
+    int32_t block_len;      /* samples per block, >= 1 */
+    int32_t blocks_needed;  /* consecutive blocks at rest before alignment */
+    sc_real_t rate_thr;     /* rad/s */
+    sc_real_t g_tol;        /* m/s^2 */
+    sc_real_t jitter_thr;   /* m/s^2 */
+    sc_real_t gravity;      /* m/s^2 */
+    sc_real_t dtheta_lsb;   /* rad per count */
+    sc_real_t dv_lsb;       /* m/s per count */
+    sc_real_t dt_s;         /* nominal sample period, s */
+} sc_rest_cfg_t;
+
+typedef struct {
+    sc_rest_cfg_t cfg;
+    int64_t blk_dth[3], blk_dv[3];   /* current block, counts */
+    int64_t run_dth[3], run_dv[3];   /* current run at rest, counts */
+    int32_t blk_n;
+    int32_t run_blocks;
+    int32_t run_samples;
+    sc_real_t prev_f[3];
+    int32_t has_prev;
+} sc_rest_t;
+
+/* The detector's thresholds for a configuration (docs/MODEL.md "Rest"). */
+void sc_rest_cfg_from(const sc_config_t *cfg, sc_rest_cfg_t *rc);
+
+/* SC_E_ARG for a NULL or invalid configuration. */
+sc_status_t sc_rest_init(sc_rest_t *a, const sc_rest_cfg_t *cfg);
+
+/* Restarts the detection (e.g. after a data gap). */
+void sc_rest_restart(sc_rest_t *a);
+
+/* Adds one sample; *ready is set to 1 when the run at rest is long enough. */
+sc_status_t sc_rest_push(sc_rest_t *a, const int32_t dtheta[3], const int32_t dv[3], int *ready);
+
+/* Mean raw rate (rad/s) and specific force (m/s^2) of the run at rest.
+ * SC_E_STATE if there is none. */
+sc_status_t sc_rest_means(const sc_rest_t *a, sc_real_t w_mean[3], sc_real_t f_mean[3]);
+
+#endif /* SC_INTAKE_H */

@@ -1,0 +1,257 @@
+/* sc_intake.c - sample checks and rest detection (see sc_intake.h). */
+#include <string.h>
+#include "sc_intake.h"
+#include "sc_math.h"
+#include "sc_attr.h"
+
+/* Counts per sample of a physical limit, clamped below the int32 range. */
+SC_COLD static int32_t count_limit(sc_real_t per_sample, sc_real_t lsb)
+{
+    const sc_real_t n = per_sample / lsb;
+    return n < SC_COUNT_LIMIT_MAX ? (int32_t)n : INT32_MAX;
+}
+
+SC_COLD void sc_intake_init(sc_intake_t *in, const sc_config_t *cfg)
+{
+    const sc_real_t dt = SC_R(1.0) / cfg->sample_rate_hz;
+    (void)memset(in, 0, sizeof *in);
+    in->nominal_dt_us = (int32_t)(SC_R(1e6) * dt + SC_R(0.5));
+    in->max_dth_counts = count_limit(cfg->max_rate * dt, cfg->dtheta_lsb);
+    in->max_dv_counts = count_limit(cfg->max_accel * dt, cfg->dv_lsb);
+}
+
+static int absurd(const sc_intake_t *in, const int32_t dth[3], const int32_t dv[3])
+{
+    int i;
+    for (i = 0; i < 3; i++) {
+        if (dth[i] > in->max_dth_counts || dth[i] < -in->max_dth_counts
+            || dv[i] > in->max_dv_counts || dv[i] < -in->max_dv_counts) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/* The increments a bridged gap is filled with: the mean of its neighbours;
+ * and the largest rate change across it, for the attitude inflation. */
+SC_COLD static void bridge_increments(const sc_intake_t *in, const int32_t dth[3],
+                                      const int32_t dv[3], sc_real_t dtheta_lsb,
+                                      sc_intake_verdict_t *v)
+{
+    sc_real_t q;
+    int i;
+    v->bridge_dmax = SC_R(0.0);
+    for (i = 0; i < 3; i++) {
+        v->bth[i] = (int32_t)(((int64_t)in->last_dth[i] + dth[i]) / 2);
+        v->bv[i] = (int32_t)(((int64_t)in->last_dv[i] + dv[i]) / 2);
+        q = sc_fabs((sc_real_t)dth[i] - (sc_real_t)in->last_dth[i]) * dtheta_lsb;
+        if (q > v->bridge_dmax) {
+            v->bridge_dmax = q;
+        }
+    }
+}
+
+/* Samples between last_seq and seq never arrived or were rejected: the
+ * ones that never arrived are counted lost; the gap is bridged if short,
+ * else the attitude is lost. */
+SC_COLD static void gap(const sc_intake_t *in, const sc_config_t *cfg, sc_counters_t *cnt,
+                        const int32_t dth[3], const int32_t dv[3], int64_t step, int32_t dseq,
+                        sc_intake_verdict_t *v)
+{
+    const int32_t missing = dseq - 1;
+    cnt->lost += (uint32_t)(missing > in->rej_since_good ? missing - in->rej_since_good : 0);
+    if (missing <= cfg->max_bridge && step <= ((int64_t)dseq + 1) * in->nominal_dt_us) {
+        v->bridge_n = missing;
+        bridge_increments(in, dth, dv, cfg->dtheta_lsb, v);
+    } else {
+        v->restart = 1;
+    }
+}
+
+/* The period of an accepted sample: its utime step less the missing
+ * samples' nominal periods, unless that disagrees with the nominal rate
+ * (stalled or jumping clock). */
+static int32_t sample_period(const sc_intake_t *in, sc_counters_t *cnt, int64_t step, int32_t dseq)
+{
+    const int64_t expect = (int64_t)in->nominal_dt_us;
+    int64_t d = step;
+    if (dseq > 1) {
+        d = step - ((int64_t)dseq - 1) * expect; /* step > 0, dseq < 2^31: no overflow */
+    }
+    if (d < expect / 2 || d > expect + expect / 2) {
+        cnt->time_anomalies++;
+        d = expect;
+    }
+    return (int32_t)d;
+}
+
+sc_status_t sc_intake_check(sc_intake_t *in, const sc_config_t *cfg, sc_counters_t *cnt,
+                            int64_t utime_us, int32_t seq,
+                            const int32_t dth[3], const int32_t dv[3], uint32_t status,
+                            sc_intake_verdict_t *v)
+{
+    int32_t dseq = 1;
+    int i;
+    v->first = 0;
+    v->bridge_n = 0;
+    v->restart = 0;
+    v->dt_us = 0;
+    cnt->samples++;
+    if (in->have_last) {
+        dseq = (int32_t)((uint32_t)seq - (uint32_t)in->last_seq);
+        if (dseq == 0) {
+            cnt->rej_duplicate++;
+            return SC_E_REJECTED;
+        }
+        if (dseq < 0 || utime_us <= in->last_utime_us) {
+            cnt->rej_order++;
+            if (dseq > 0) {
+                in->rej_since_good++; /* its slot is rejected, not lost */
+            }
+            return SC_E_REJECTED;
+        }
+    }
+    if ((status & (SC_IMU_GYRO_SAT | SC_IMU_ACC_SAT | SC_IMU_FAULT)) != 0u) {
+        cnt->rej_status++;
+        in->rej_since_good++;
+        return SC_E_REJECTED; /* counted; the next good sample bridges it */
+    }
+    if (absurd(in, dth, dv) != 0) {
+        cnt->rej_range++;
+        in->rej_since_good++;
+        return SC_E_REJECTED;
+    }
+    v->prev_utime_us = in->last_utime_us;
+    if (!in->have_last) {
+        in->have_last = true;
+        in->t0_us = utime_us;
+        v->first = 1; /* its period is unknown: it only starts the clock */
+    } else {
+        const int64_t step = sc_time_diff_us(utime_us, in->last_utime_us); /* > 0 */
+        if (dseq > 1) {
+            gap(in, cfg, cnt, dth, dv, step, dseq, v);
+        }
+        v->dt_us = sample_period(in, cnt, step, dseq);
+    }
+    in->last_seq = seq;
+    in->last_utime_us = utime_us;
+    in->rej_since_good = 0;
+    for (i = 0; i < 3; i++) {
+        in->last_dth[i] = dth[i];
+        in->last_dv[i] = dv[i];
+    }
+    cnt->used++;
+    return SC_OK;
+}
+
+/* ------------------------------------------------------ rest detection */
+
+SC_COLD void sc_rest_cfg_from(const sc_config_t *cfg, sc_rest_cfg_t *rc)
+{
+    rc->block_len = (int32_t)(cfg->sample_rate_hz / SC_REST_BLOCKS_PER_S + SC_R(0.5));
+    if (rc->block_len < 1) {
+        rc->block_len = 1;
+    }
+    rc->blocks_needed = (int32_t)((sc_real_t)cfg->align_s * cfg->sample_rate_hz
+                                  / (sc_real_t)rc->block_len + SC_R(0.5));
+    rc->rate_thr = SC_REST_RATE_RAD_S;
+    rc->g_tol = SC_REST_G_TOL * cfg->gravity;
+    rc->jitter_thr = SC_REST_JITTER * cfg->gravity;
+    rc->gravity = cfg->gravity;
+    rc->dtheta_lsb = cfg->dtheta_lsb;
+    rc->dv_lsb = cfg->dv_lsb;
+    rc->dt_s = SC_R(1.0) / cfg->sample_rate_hz;
+}
+
+SC_COLD sc_status_t sc_rest_init(sc_rest_t *a, const sc_rest_cfg_t *cfg)
+{
+    if (a == NULL || cfg == NULL) {
+        return SC_E_ARG;
+    }
+    if (cfg->block_len < 1 || cfg->blocks_needed < 1 || !(cfg->dt_s > SC_R(0.0))
+        || !(cfg->dtheta_lsb > SC_R(0.0)) || !(cfg->dv_lsb > SC_R(0.0))
+        || !(cfg->gravity > SC_R(0.0)) || !(cfg->rate_thr > SC_R(0.0))) {
+        return SC_E_ARG;
+    }
+    (void)memset(a, 0, sizeof *a);
+    a->cfg = *cfg;
+    return SC_OK;
+}
+
+void sc_rest_restart(sc_rest_t *a)
+{
+    sc_rest_cfg_t cfg = a->cfg;
+    (void)memset(a, 0, sizeof *a);
+    a->cfg = cfg;
+}
+
+SC_COLD sc_status_t sc_rest_push(sc_rest_t *a, const int32_t dtheta[3], const int32_t dv[3], int *ready)
+{
+    int i;
+    if (a == NULL || dtheta == NULL || dv == NULL || ready == NULL) {
+        return SC_E_ARG;
+    }
+    *ready = 0;
+    for (i = 0; i < 3; i++) {
+        a->blk_dth[i] += dtheta[i];
+        a->blk_dv[i] += dv[i];
+    }
+    a->blk_n++;
+    if (a->blk_n < a->cfg.block_len) {
+        return SC_OK;
+    }
+    {
+        const sc_real_t T = a->cfg.dt_s * (sc_real_t)a->blk_n;
+        sc_real_t w[3], f[3], d[3], fn;
+        bool still;
+        for (i = 0; i < 3; i++) {
+            w[i] = (sc_real_t)a->blk_dth[i] * a->cfg.dtheta_lsb / T;
+            f[i] = (sc_real_t)a->blk_dv[i] * a->cfg.dv_lsb / T;
+            d[i] = f[i] - a->prev_f[i];
+        }
+        fn = sc_vec3_norm(f);
+        still = sc_vec3_norm(w) < a->cfg.rate_thr
+                && sc_fabs(fn - a->cfg.gravity) < a->cfg.g_tol
+                && (!a->has_prev || sc_vec3_norm(d) < a->cfg.jitter_thr);
+        if (still) {
+            for (i = 0; i < 3; i++) {
+                a->run_dth[i] += a->blk_dth[i];
+                a->run_dv[i] += a->blk_dv[i];
+            }
+            a->run_samples += a->blk_n;
+            a->run_blocks++;
+        } else {
+            (void)memset(a->run_dth, 0, sizeof a->run_dth);
+            (void)memset(a->run_dv, 0, sizeof a->run_dv);
+            a->run_samples = 0;
+            a->run_blocks = 0;
+        }
+        for (i = 0; i < 3; i++) {
+            a->prev_f[i] = f[i];
+        }
+        a->has_prev = 1;
+        (void)memset(a->blk_dth, 0, sizeof a->blk_dth);
+        (void)memset(a->blk_dv, 0, sizeof a->blk_dv);
+        a->blk_n = 0;
+        *ready = a->run_blocks >= a->cfg.blocks_needed;
+    }
+    return SC_OK;
+}
+
+SC_COLD sc_status_t sc_rest_means(const sc_rest_t *a, sc_real_t w_mean[3], sc_real_t f_mean[3])
+{
+    sc_real_t T;
+    int i;
+    if (a == NULL || w_mean == NULL || f_mean == NULL) {
+        return SC_E_ARG;
+    }
+    if (a->run_samples <= 0) {
+        return SC_E_STATE;
+    }
+    T = a->cfg.dt_s * (sc_real_t)a->run_samples;
+    for (i = 0; i < 3; i++) {
+        w_mean[i] = (sc_real_t)a->run_dth[i] * a->cfg.dtheta_lsb / T;
+        f_mean[i] = (sc_real_t)a->run_dv[i] * a->cfg.dv_lsb / T;
+    }
+    return SC_OK;
+}
