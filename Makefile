@@ -56,7 +56,7 @@ TEST_BIN := $(patsubst tests/%.c,$(BUILD)/tests/%,$(TEST_SRC))
 BENCH_SRC := $(wildcard bench/bench_*.c)
 BENCH_BIN := $(patsubst bench/%.c,$(BUILD)/bench/%,$(BENCH_SRC))
 
-.PHONY: valgrind all lib tests test bench size demo target target-test target-check target-size target-bench install clean help prereqs report golden
+.PHONY: valgrind all lib tests test bench size demo demo-real target target-test target-check target-size target-bench install clean help prereqs report golden
 
 all: lib tests
 
@@ -141,6 +141,7 @@ size: lib
 # define demo, target, target-test.
 EXTRA_TEST_BIN :=
 include host_sim/host.mk
+include tools/import/import.mk
 include port/cortex-m4/target.mk
 -include tools/covan/covan.mk
 -include tests/reliability/reliability.mk
@@ -160,7 +161,8 @@ help:
 	@echo "  make              library and test programs (SC_REAL=$(SC_REAL))"
 	@echo "  make test         install prerequisites if missing, run every suite"
 	@echo "  make demo         generator -> LCM -> host_sim -> report and plot"
-	@echo "  make host         sc_gen, host_sim; also host-rtf host-accuracy host-golden host-lever"
+	@echo "  make demo-real    a real recording (tests/fixtures/imucal-ferraris) -> sc_import -> host_sim"
+	@echo "  make host         sc_gen, host_sim, sc_import; also host-rtf host-accuracy host-golden host-lever"
 	@echo "  make bench        instruction counts (callgrind) side by side, with ratios; then target-bench"
 	@echo "  make size         text/data/bss of libselfcal.a; then target-size"
 	@echo "  make report       accuracy table of one simulated run (GRADE= MODE= SEED= PROFILE=)"
