@@ -88,6 +88,20 @@ static void unit(FILE *f, const hs_units_t *t, const hs_unit_t *u, const sc_resu
             sch_text_grade_name(t->grade),
             r->phase == SC_PHASE_RUNNING ? "running" : "wait_static",
             sc_health_str(r->health));
+    /* the imu_config_t the unit was configured with, as received */
+    fputs("     \"stream\": {\"sample_rate_hz\": ", f);
+    num(f, u->stream.sample_rate_hz, 17);
+    fputs(", \"dtheta_lsb\": ", f);
+    num(f, u->stream.dtheta_lsb, 17);
+    fputs(", \"dv_lsb\": ", f);
+    num(f, u->stream.dv_lsb, 17);
+    fputs(", \"temp_lsb\": ", f);
+    num(f, u->stream.temp_lsb, 17);
+    fputs(", \"latitude\": ", f);
+    num(f, u->stream.latitude, 17);
+    fputs(", \"gravity\": ", f);
+    num(f, u->stream.gravity, 17);
+    fputs("},\n", f);
     counters(f, c);
     fprintf(f,
             "     \"intake\": {\"imu_messages\": %ld, \"seq_lost\": %ld, \"imu_rejected\": %ld, "
