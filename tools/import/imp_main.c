@@ -108,7 +108,14 @@ static int bad_row(imp_t *m, int why, const char *fmt, ...)
     va_list ap;
     if (m->o->skip_bad) {
         m->bad[why]++;
-        m->skipped++;
+        if (++m->skipped <= 10 && !m->o->quiet) { /* the first few, then the count */
+            fprintf(stderr, "%s:%ld: skipped: ", m->o->in_path, m->lineno);
+            va_start(ap, fmt);
+            vfprintf(stderr, fmt, ap);
+            va_end(ap);
+            fputs(m->skipped == 10 ? " (further skipped rows are only counted)\n" : "\n",
+                  stderr);
+        }
         return 1;
     }
     fprintf(stderr, "%s:%ld: ", m->o->in_path, m->lineno);
