@@ -5,6 +5,7 @@
 # host_sim --grade mems -> the report on stdout and the result JSON.
 # Usage: demo_real.sh HOST_BIN_DIR OUT_DIR FIXTURE_DIR
 set -eu
+t0=$(date +%s.%N)
 bin=$1
 out=$2
 fix=$3
@@ -15,6 +16,13 @@ echo "== sc_import: $fix/example_ferraris_session.csv -> $log"
     --gyro gyr_x,gyr_y,gyr_z --gyro-unit deg/s --acc acc_x,acc_y,acc_z --acc-unit m/s^2 \
     --name "imucal Ferraris session (MaD-Lab Erlangen, MIT)" --unit-id 1
 echo "== host_sim --grade mems --log $log --out $out/ferraris.json"
-"$bin/host_sim" --grade mems --log "$log" --out "$out/ferraris.json" --no-progress
+"$bin/host_sim" --grade mems --log "$log" --out "$out/ferraris.json" --no-progress \
+    >"$out/report.txt" 2>"$out/host_sim.err"
+cat "$out/report.txt" "$out/host_sim.err"
+echo "== $(grep -o '"samples": [0-9]*, "lost_samples": [0-9]*' "$out/ferraris.json"); \
+$(grep -o '"phase": "[a-z_]*", "health": "[a-z_]*"' "$out/ferraris.json")"
+echo "   (the library's fixed static test, raw gyro below 0.5 deg/s, never passes here: this"
+echo "   unit's gyro x bias is about -0.6 deg/s; so nothing is calibrated yet: issue 14, section 2)"
 echo "== result: $out/ferraris.json; the peer's calibration of the same recording:"
 echo "   $fix/imucal_peer_calibration.json (in selfcal's names: $fix/README.md)"
+echo "== $(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN {printf "%.2f", b - a}') s end to end; files in $out"
