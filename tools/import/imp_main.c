@@ -592,6 +592,9 @@ static int run(imp_t *m)
         }
         if (rc == 1 && !seen_first) {
             seen_first = 1;
+            if (memcmp(m->line, "\xef\xbb\xbf", 3) == 0) { /* a UTF-8 byte order mark */
+                memmove(m->line, m->line + 3, strlen(m->line + 3) + 1);
+            }
             k = first_line(m);
             if (k < 0) {
                 return -1;
