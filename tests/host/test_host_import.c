@@ -691,9 +691,67 @@ static void test_same_log_by_name_index_format_unit(void **state)
     assert_int_equal(import(csv, b, "--time time --gyro gx,gy,gq --acc ax,ay,az --rate 100 --name n"), 1);
     assert_true(err_has("'gq' is not in the header"));
     assert_false(exists(b));
+    /* a UTF-8 byte order mark before the header, CRLF line ends */
+    write_file(ht_path("bom.csv"), "\xef\xbb\xbfgx,gy,gz,ax,ay,az\r\n1,2,3,4,5,6\r\n");
+    assert_int_equal(import(ht_path("bom.csv"), b, "--rate 10 --gyro gx,gy,gz --acc ax,ay,az"), 0);
     write_file(ht_path("nohdr.txt"), "1 2 3 4 5 6\n");
     assert_int_equal(import(ht_path("nohdr.txt"), b, "--rate 100 --gyro gx,gy,gz --acc 4,5,6"), 1);
     assert_true(err_has("no header"));
+}
+
+/* The whole program over a long file: 1e6 rows at 1 kHz with jittered
+ * integer ns stamps since 1970 (their digits survive: long double) and a
+ * rate that changes every row; the sum of the counts times the LSB equals
+ * the integral of the rates over the stamped periods within one LSB. */
+static void test_long_file_no_drift(void **state)
+{
+    const long N = 1000000;
+    const long long t0_ns = 1734500000000000000LL;
+    KEEP(in, "long1e6.txt");
+    KEEP(out, "long1e6.lcmlog");
+    FILE *f = fopen(in, "w");
+    long double integral = 0.0L, span;
+    long long t_ns = t0_ns, t_prev = 0, t_first = 0;
+    logsum_t s;
+    long k;
+    struct timespec a, b;
+    double e_th, e_dv;
+    (void)state;
+    assert_non_null(f);
+    for (k = 0; k < N; k++) {
+        char w[32];
+        double wv;
+        t_ns += 1000000 + (k * 7919) % 201 - 100; /* 1 ms +- 100 ns */
+        snprintf(w, sizeof w, "%.7f", 0.1234567 + 1e-3 * (double)(k % 1000 - 500));
+        wv = strtod(w, NULL);
+        /* the first row integrates one nominal period (1 ms), the others
+         * their own stamp step */
+        if (k == 0) {
+            t_first = t_ns;
+        }
+        integral += (long double)wv * (k == 0 ? 1e-3L : (long double)(t_ns - t_prev) * 1e-9L);
+        t_prev = t_ns;
+        fprintf(f, "%lld %s 0 0 0 0 9.8\n", t_ns, w);
+    }
+    assert_int_equal(fclose(f), 0);
+    span = (long double)(t_ns - t_first) * 1e-9L + 1e-3L;
+    clock_gettime(CLOCK_MONOTONIC, &a);
+    assert_int_equal(import(in, out, "--time 1 --time-unit ns --rate 1000 --gyro 2,3,4 --acc 5,6,7"),
+                     0);
+    clock_gettime(CLOCK_MONOTONIC, &b);
+    read_log(out, &s);
+    assert_int_equal(s.raw, N);
+    assert_int_equal(s.seq_gaps, 0);
+    assert_int_equal(s.last_utime, (int64_t)llroundl(span * 1e6L));
+    e_th = fabs((double)((long double)s.sum_th[0] * 1e-8L - integral)) / 1e-8;
+    e_dv = fabs((double)((long double)s.sum_dv[2] * 1e-7L - 9.8L * span)) / 1e-7;
+    printf("    1e6 rows (1000 s at 1 kHz, ns stamps): sc_import %.2f s; |sum(counts) * lsb - "
+           "integral|: gyro x %.3f LSB, acc z %.3f LSB\n",
+           (double)(b.tv_sec - a.tv_sec) + 1e-9 * (double)(b.tv_nsec - a.tv_nsec), e_th, e_dv);
+    assert_true(e_th <= 1.0);
+    assert_true(e_dv <= 1.0);
+    remove(in);
+    remove(out);
 }
 
 /* Raw counts: requantised to the stream's LSBs, or passed through. */
@@ -974,6 +1032,7 @@ int main(void)
         cmocka_unit_test(test_conversion_written_to_the_log),
         cmocka_unit_test(test_six_temperature_columns),
         cmocka_unit_test(test_same_log_by_name_index_format_unit),
+        cmocka_unit_test(test_long_file_no_drift),
         cmocka_unit_test(test_counts_requantised_or_passed_through),
         cmocka_unit_test(test_saturation_flagged),
         cmocka_unit_test(test_bad_input_both_modes),
