@@ -972,6 +972,9 @@ static void test_bounded_input(void **state)
     write_file(empty, "# only a comment\n\n");
     assert_int_equal(import(empty, out, args), 1);
     assert_true(err_has("no data row"));
+    assert_int_equal(import(small, small, args), 1);
+    assert_true(err_has("is the input: not overwriting it"));
+    assert_true(exists(small));
     assert_int_equal(import(ht_path("missing.txt"), out, args), 1);
     assert_true(err_has("cannot open"));
 }

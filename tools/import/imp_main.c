@@ -721,6 +721,14 @@ int main(int argc, char **argv)
                 (long long)st.st_size, o.max_bytes);
         return 1;
     }
+    {
+        struct stat so;
+        if (stat(o.out_path, &so) == 0 && fstat(fileno(m->in), &st) == 0 &&
+            so.st_dev == st.st_dev && so.st_ino == st.st_ino) {
+            fprintf(stderr, "sc_import: %s is the input: not overwriting it\n", o.out_path);
+            return 1;
+        }
+    }
     m->t = sch_open_log(o.out_path, 1, err, sizeof err);
     if (m->t == NULL) {
         fprintf(stderr, "sc_import: %s\n", err);
