@@ -838,9 +838,9 @@ static void test_bad_input_both_modes(void **state)
         {"0.030,0.1,0.2,0.3,0,0,-inf\n", "in.csv:4: acc z (column 7): not finite: '-inf'",
          "NaN/inf 1"},
         {"0.030,0.1,0.2,0.3,0,0,1e999\n", "in.csv:4: acc z (column 7): not finite", "NaN/inf 1"},
-        {"0.015,0.1,0.2,0.3,0,0,9.8\n", "in.csv:4: time goes backwards: 0.015 after 0.02",
+        {"0.015,0.1,0.2,0.3,0,0,9.8\n", "in.csv:4: time goes backwards: 0.015 after 0.020 (line 3)",
          "time backwards 1"},
-        {"0.020,0.1,0.2,0.3,0,0,9.8\n", "in.csv:4: duplicate time 0.02", "duplicate time 1"},
+        {"0.020,0.1,0.2,0.3,0,0,9.8\n", "in.csv:4: duplicate time 0.020 (line 3)", "duplicate time 1"},
         {"nan,0.1,0.2,0.3,0,0,9.8\n", "in.csv:4: time (column 1): not finite", "NaN/inf 1"},
         {"0.03s,0.1,0.2,0.3,0,0,9.8\n", "in.csv:4: time (column 1): not a number", "not a number 1"},
     };

@@ -74,6 +74,8 @@ typedef struct {
     long lineno, rows;
     int have_last_t;
     long double last_t;          /* last valid row's time (parse order) */
+    char last_t_text[48];        /* as written, for messages */
+    long last_t_line;
     int started;
     long double t_first, t_prev;
     long row_prev;
@@ -561,14 +563,17 @@ static int parse_row(imp_t *m, row_t *r)
                            m->col_t + 1, f[m->col_t]);
         }
         if (m->have_last_t && r->t < m->last_t) {
-            return bad_row(m, BAD_BACKWARDS, "time goes backwards: %.12Lg after %.12Lg", r->t,
-                           m->last_t);
+            return bad_row(m, BAD_BACKWARDS, "time goes backwards: %.40s after %s (line %ld)",
+                           f[m->col_t], m->last_t_text, m->last_t_line);
         }
         if (m->have_last_t && r->t == m->last_t) {
-            return bad_row(m, BAD_DUPLICATE, "duplicate time %.12Lg", r->t);
+            return bad_row(m, BAD_DUPLICATE, "duplicate time %.40s (line %ld)", f[m->col_t],
+                           m->last_t_line);
         }
         m->have_last_t = 1;
         m->last_t = r->t;
+        m->last_t_line = m->lineno;
+        snprintf(m->last_t_text, sizeof m->last_t_text, "%.40s", f[m->col_t]);
     }
     return 0;
 }
@@ -606,9 +611,6 @@ static int run(imp_t *m)
         r.row = m->rows++;
         if (rc == 2) {
             k = bad_row(m, BAD_LONG, "longer than --max-line %ld bytes", o->max_line);
-        } else if (!seen_first) {
-            /* a bad line before any good one: the columns are unknown yet */
-            k = bad_row(m, BAD_NUMBER, "no header or data line before this one");
         } else {
             k = parse_row(m, &r);
         }
