@@ -12,7 +12,10 @@
 
 COVAN_B := $(BUILD)/covan
 COVAN_BIN := $(COVAN_B)/covan
-COVAN_CORE_OBJ := $(COVAN_B)/covan_core.o
+COVAN_CORE_O := $(COVAN_B)/covan_core.o
+# the host tools' option parser and strict value parsers (port/host)
+COVAN_SCH_OBJ := $(COVAN_B)/sch_opts.o $(COVAN_B)/sch_text.o
+COVAN_CORE_OBJ := $(COVAN_CORE_O) $(COVAN_SCH_OBJ)
 COVAN_TEST := $(COVAN_B)/test_covan
 COVAN_MC := $(COVAN_B)/covan_mc
 COVAN_OPT := $(COVAN_B)/covan_opt
@@ -23,7 +26,7 @@ MC_OUT ?= build/paper
 PAPER_MC_RUNS ?= 0
 PLANOPT ?= 0
 MC_PROFILES ?= self-heating chamber
-COVAN_CPP := $(CPPFLAGS_LIB) -Itools/sim -Itools/covan -Itests/support
+COVAN_CPP := $(CPPFLAGS_LIB) -Iport/host -Itools/sim -Itools/covan -Itests/support
 
 .PHONY: covan paper montecarlo planopt
 
@@ -32,7 +35,11 @@ covan: $(COVAN_BIN) $(COVAN_MC) $(COVAN_OPT)
 $(COVAN_B):
 	mkdir -p $@
 
-$(COVAN_CORE_OBJ): tools/covan/covan_core.c tools/covan/covan_core.h $(wildcard lib/include/*.h) | $(COVAN_B)
+$(COVAN_CORE_O): tools/covan/covan_core.c tools/covan/covan_core.h port/host/sch_opts.h port/host/sch_text.h \
+                 $(wildcard lib/include/*.h) | $(COVAN_B)
+	$(CC) $(COVAN_CPP) $(RELAXED) -D_POSIX_C_SOURCE=200809L $(CFLAGS_COMMON) -c $< -o $@
+
+$(COVAN_B)/sch_%.o: port/host/sch_%.c port/host/sch_opts.h port/host/sch_text.h $(wildcard lib/include/*.h) | $(COVAN_B)
 	$(CC) $(COVAN_CPP) $(RELAXED) -D_POSIX_C_SOURCE=200809L $(CFLAGS_COMMON) -c $< -o $@
 
 $(COVAN_BIN): tools/covan/covan.c $(COVAN_OPT_OBJ) $(COVAN_CORE_OBJ) $(SIM_OBJ) $(LIB_A) | $(COVAN_B)

@@ -4,6 +4,7 @@
 #include <string.h>
 #include <time.h>
 #include <math.h>
+#include "sch_text.h"
 #include "covan_core.h"
 
 void covan_opts_default(covan_opts_t *o)
@@ -210,129 +211,117 @@ int covan_read_sigmas(const char *path, double s[SC_N_PARAMS])
     return n > 0 ? 0 : -1;
 }
 
-static double opt_num(const char *s, int *bad)
+static int grade_of(const char *v, void *dst, char *why, size_t n)
 {
-    char *e;
-    double v = strtod(s, &e);
-    if (e == s || *e != '\0') {
-        fprintf(stderr, "covan: bad number '%s'\n", s);
-        *bad = 1;
+    snprintf(why, n, "nav or mems, not '%s'", v);
+    return sch_text_grade(v, (sc_grade_t *)dst);
+}
+
+static int profile_of(const char *v, void *dst, char *why, size_t n)
+{
+    snprintf(why, n, "self-heating|chamber|constant|single-exp|ramp, not '%s'", v);
+    return covan_parse_profile(v, (covan_profile_t *)dst);
+}
+
+static int plan_of(const char *v, void *dst, char *why, size_t n)
+{
+    snprintf(why, n, "three-cycles|multi-axis|custom, not '%s'", v);
+    return covan_parse_plan(v, (covan_plan_t *)dst);
+}
+
+static int cycles_of(const char *v, void *dst, char *why, size_t n)
+{
+    snprintf(why, n, "A:R[:P[:W]],... with A = x|y|z, at most %d cycles, not '%s'",
+             COVAN_MAX_CYCLES, v);
+    return covan_parse_cycles(v, (covan_opts_t *)dst);
+}
+
+static int table_of(const char *v, void *dst, char *why, size_t n)
+{
+    snprintf(why, n, "cannot read the temperature table %s", v);
+    return covan_read_table(v, (covan_opts_t *)dst);
+}
+
+#define S_MAX 1e6 /* the longest plan segment, s */
+
+void covan_opt_rows(covan_opts_t *o, sch_opt_t t[COVAN_N_OPTS])
+{
+    static const int axes[] = {1, 2};
+    const sch_opt_t rows[] = {
+        {SCH_OPT("--grade", SCH_OPT_CALL, 0, 0, &o->grade, "nav|mems",
+                 "a priori sigmas and noise densities (nav)"), .fn = grade_of},
+        {SCH_OPT("--profile", SCH_OPT_CALL, 0, 0, &o->profile, "P",
+                 "self-heating|chamber|constant|single-exp|ramp"), .fn = profile_of},
+        {SCH_OPT("--ramp-rate", SCH_OPT_REAL, -1, 1, &o->ramp_rate, "C/s",
+                 "ramp profile rate (0.005)")},
+        {SCH_OPT("--temp-csv", SCH_OPT_CALL, 0, 0, o, "FILE",
+                 "user profile: lines time,T_ax,T_ay,T_az,T_gx,T_gy,T_gz\n"
+                 "(s, C; PCHIP between rows, held outside)"), .fn = table_of},
+        {SCH_OPT("--plan", SCH_OPT_CALL, 0, 0, &o->plan, "three-cycles|multi-axis|custom",
+                 "the plan (three-cycles)"),
+         .fn = plan_of},
+        {SCH_OPT("--rate", SCH_OPT_REAL, 0.01, 1000, &o->po.rate, "DEG/S", "rotation rate (10)"),
+         .scale = SC_SIM_DEG},
+        {SCH_OPT("--t-initial", SCH_OPT_REAL, 0, S_MAX, &o->po.t_initial, "S",
+                 "initial static period")},
+        {SCH_OPT("--t-pause", SCH_OPT_REAL, 0, S_MAX, &o->po.t_pause, "S", "three-cycles pauses")},
+        {SCH_OPT("--t-rotate", SCH_OPT_REAL, 0, S_MAX, &o->po.t_rotate, "S",
+                 "three-cycles rotations")},
+        {SCH_OPT("--t-remount", SCH_OPT_REAL, 0, S_MAX, &o->po.t_remount, "S", "re-mounts")},
+        {SCH_OPT("--t-rotate-multi", SCH_OPT_REAL, 0, S_MAX, &o->po.t_rotate_multi, "S",
+                 "multi-axis rotations")},
+        {SCH_OPT("--t-pause-multi", SCH_OPT_REAL, 0, S_MAX, &o->po.t_pause_multi, "S",
+                 "multi-axis pauses")},
+        {SCH_OPT("--t-reorient", SCH_OPT_REAL, 0, S_MAX, &o->po.t_reorient, "S",
+                 "multi-axis and two-axis table: axis changes")},
+        {SCH_OPT("--blocks", SCH_OPT_INT, 1, 1000, &o->po.n_blocks, "N", "multi-axis blocks")},
+        {SCH_OPT("--fast-axis-change", SCH_OPT_INT, 0, 1, &o->fast_axis_change, "0|1",
+                 "multi-axis: 1 = short rotations, N blocks (default);\n"
+                 "0 = one block of long rotations, same total length")},
+        {SCH_OPT("--cycles", SCH_OPT_CALL, 0, 0, o, "A:R[:P[:W]],...",
+                 "custom plan (implies --plan custom): cycles in this\n"
+                 "order, axis A = x|y|z along the table axis (repeats\n"
+                 "allowed), rotations of R s each way, pauses P s\n"
+                 "(default --t-pause), an extra wait W s before the cycle"), .fn = cycles_of},
+        {SCH_OPT("--table", SCH_OPT_CHOICE, 0, 0, &o->table_axes, "one-axis|two-axis",
+                 "custom plan: axis changes by re-mount (--t-remount)\n"
+                 "or by the second table axis (--t-reorient)"),
+         .choices = "one-axis|two-axis", .values = axes},
+        {SCH_OPT("--duration", SCH_OPT_REAL, 0, 1e7, &o->duration, "S",
+                 "stop at S seconds (default 0: end of plan)")},
+        {SCH_OPT("--sample-rate", SCH_OPT_REAL, 1, 10000, &o->sample_rate, "HZ", "IMU rate (100)")},
+        {SCH_OPT("--every", SCH_OPT_REAL, 1e-3, 1e9, &o->every_s, "S", "record interval (10)")},
+        {SCH_OPT("--temp-noise", SCH_OPT_REAL, 0, 10, &o->temp_noise, "C",
+                 "temperature sensor noise (default 0; constant profile 0.005)")},
+        {SCH_OPT_END},
+    };
+    if (sizeof rows > COVAN_N_OPTS * sizeof t[0]) {
+        abort(); /* COVAN_N_OPTS is too small for the table */
     }
-    return v;
+    memcpy(t, rows, sizeof rows);
 }
 
 void covan_opts_usage(FILE *f)
 {
-    fputs("  --grade nav|mems            a priori sigmas and noise densities (nav)\n"
-          "  --profile P                 self-heating|chamber|constant|single-exp|ramp\n"
-          "  --ramp-rate C/s             ramp profile rate (0.005)\n"
-          "  --temp-csv FILE             user profile: lines time,T_ax,T_ay,T_az,T_gx,T_gy,T_gz\n"
-          "                              (s, C; PCHIP between rows, held outside)\n"
-          "  --plan three-cycles|multi-axis|custom\n"
-          "  --rate DEG/S                rotation rate (10)\n"
-          "  --t-initial S --t-pause S --t-rotate S --t-remount S   three-cycles durations\n"
-          "  --t-rotate-multi S --t-pause-multi S --t-reorient S --blocks N   multi-axis\n"
-          "  --fast-axis-change 0|1      multi-axis: 1 = short rotations, N blocks (default);\n"
-          "                              0 = one block of long rotations, same total length\n"
-          "  --cycles A:R[:P[:W]],...    custom plan (implies --plan custom): cycles in this\n"
-          "                              order, axis A = x|y|z along the table axis (repeats\n"
-          "                              allowed), rotations of R s each way, pauses P s\n"
-          "                              (default --t-pause), an extra wait W s before the cycle\n"
-          "  --table one-axis|two-axis   custom plan: axis changes by re-mount (--t-remount)\n"
-          "                              or by the second table axis (--t-reorient)\n"
-          "  --duration S                stop at S seconds (default: end of plan)\n"
-          "  --sample-rate HZ            IMU rate (100)\n"
-          "  --every S                   record interval (10)\n"
-          "  --temp-noise C              temperature sensor noise (default 0; constant profile 0.005)\n",
-          f);
+    covan_opts_t o;
+    sch_opt_t t[COVAN_N_OPTS];
+    const sch_opt_t *const tabs[] = {t, NULL};
+    covan_opt_rows(&o, t);
+    sch_opts_usage(f, tabs, COVAN_USAGE_COL);
 }
 
 int covan_parse_opt(covan_opts_t *o, int argc, char **argv, int *i)
 {
-    const char *a = argv[*i];
-    const char *v = *i + 1 < argc ? argv[*i + 1] : NULL;
-    int bad = 0;
-    if (v == NULL || strncmp(a, "--", 2) != 0) {
-        return 0;
+    sch_opt_t t[COVAN_N_OPTS];
+    const sch_opt_t *const tabs[] = {t, NULL};
+    char err[300];
+    int rc;
+    covan_opt_rows(o, t);
+    rc = sch_opts_one(tabs, argc, argv, i, err, sizeof err);
+    if (rc < 0) {
+        fprintf(stderr, "covan: %s\n", err);
     }
-#define IS(name) (strcmp(a, name) == 0)
-    if (IS("--grade")) {
-        if (strcmp(v, "nav") == 0) {
-            o->grade = SC_GRADE_NAV;
-        } else if (strcmp(v, "mems") == 0) {
-            o->grade = SC_GRADE_MEMS;
-        } else {
-            fprintf(stderr, "covan: unknown grade %s\n", v);
-            return -1;
-        }
-    } else if (IS("--profile")) {
-        if (covan_parse_profile(v, &o->profile) != 0) {
-            fprintf(stderr, "covan: unknown profile %s\n", v);
-            return -1;
-        }
-    } else if (IS("--plan")) {
-        if (covan_parse_plan(v, &o->plan) != 0) {
-            fprintf(stderr, "covan: unknown plan %s\n", v);
-            return -1;
-        }
-    } else if (IS("--table")) {
-        if (strcmp(v, "one-axis") == 0) {
-            o->table_axes = 1;
-        } else if (strcmp(v, "two-axis") == 0) {
-            o->table_axes = 2;
-        } else {
-            fprintf(stderr, "covan: --table one-axis|two-axis, not %s\n", v);
-            return -1;
-        }
-    } else if (IS("--cycles")) {
-        if (covan_parse_cycles(v, o) != 0) {
-            fprintf(stderr, "covan: bad --cycles '%s' (A:R[:P[:W]],... with A = x|y|z)\n", v);
-            return -1;
-        }
-    } else if (IS("--temp-csv")) {
-        if (covan_read_table(v, o) != 0) {
-            fprintf(stderr, "covan: cannot read temperature table %s\n", v);
-            return -1;
-        }
-    } else if (IS("--ramp-rate")) {
-        o->ramp_rate = opt_num(v, &bad);
-    } else if (IS("--rate")) {
-        o->po.rate = opt_num(v, &bad) * SC_SIM_DEG;
-    } else if (IS("--t-initial")) {
-        o->po.t_initial = opt_num(v, &bad);
-    } else if (IS("--t-pause")) {
-        o->po.t_pause = opt_num(v, &bad);
-    } else if (IS("--t-rotate")) {
-        o->po.t_rotate = opt_num(v, &bad);
-    } else if (IS("--t-remount")) {
-        o->po.t_remount = opt_num(v, &bad);
-    } else if (IS("--t-rotate-multi")) {
-        o->po.t_rotate_multi = opt_num(v, &bad);
-    } else if (IS("--t-pause-multi")) {
-        o->po.t_pause_multi = opt_num(v, &bad);
-    } else if (IS("--t-reorient")) {
-        o->po.t_reorient = opt_num(v, &bad);
-    } else if (IS("--blocks")) {
-        o->po.n_blocks = (int)opt_num(v, &bad);
-    } else if (IS("--fast-axis-change")) {
-        o->fast_axis_change = (int)opt_num(v, &bad);
-    } else if (IS("--duration")) {
-        o->duration = opt_num(v, &bad);
-    } else if (IS("--sample-rate")) {
-        o->sample_rate = opt_num(v, &bad);
-    } else if (IS("--temp-noise")) {
-        o->temp_noise = opt_num(v, &bad);
-    } else if (IS("--every")) {
-        o->every_s = opt_num(v, &bad);
-    } else {
-        return 0;
-    }
-#undef IS
-    if (bad) {
-        return -1;
-    }
-    *i += 1;
-    return 1;
+    return rc;
 }
 
 int covan_configure(const covan_opts_t *o, sc_sim_config_t *s, sc_config_t *c)

@@ -11,6 +11,7 @@
 
 #include "sc_calib.h"
 #include "sc_sim.h"
+#include "sch_opts.h"
 #include <stdio.h>
 
 typedef enum { COVAN_PROF_SELF_HEATING = 0, COVAN_PROF_CHAMBER, COVAN_PROF_CONSTANT,
@@ -81,9 +82,15 @@ int covan_configure(const covan_opts_t *o, sc_sim_config_t *s, sc_config_t *c);
 int covan_run(const covan_opts_t *o, covan_out_t *out, covan_hook_t hook, void *user);
 void covan_out_free(covan_out_t *out);
 
+/* The plan and profile options of covan, covan_mc and covan_opt as rows of
+ * the host tools' option parser (port/host/sch_opts.h), with o's fields as
+ * destinations; the table ends with SCH_OPT_END. */
+#define COVAN_N_OPTS 32
+#define COVAN_USAGE_COL 30
+void covan_opt_rows(covan_opts_t *o, sch_opt_t t[COVAN_N_OPTS]);
 /* Command-line option argv[*i] (and its value) into o: 1 consumed (*i
  * advanced past the value), 0 not a plan/profile option, -1 bad value
- * (message on stderr). The options are those of `covan --help`. */
+ * (message on stderr). The options are those of covan_opt_rows. */
 int covan_parse_opt(covan_opts_t *o, int argc, char **argv, int *i);
 /* The usage lines of the options covan_parse_opt knows. */
 void covan_opts_usage(FILE *f);

@@ -204,47 +204,17 @@ static void group_of(const char *name, char *g, size_t n)
     g[l] = '\0';
 }
 
-int main(int argc, char **argv)
+/* The runs' errors, per parameter (SI units over covan's engineering ones). */
+typedef struct {
+    double s2[NP], sum[NP], fsig[NP];
+    int cnt[NP];
+    int nrun;
+} mc_acc_t;
+
+static int accumulate(char **files, int nfiles, const covan_out_t *out, mc_acc_t *m)
 {
-    covan_opts_t o;
-    covan_out_t out;
-    const char *label = "";
-    int md = 0, i, k, rc, nrun = 0, nfiles = 0;
-    char **files = calloc((size_t)argc, sizeof *files);
-    static double s2[NP], sum[NP], fsig[NP];
-    static int cnt[NP];
-    double lo, hi, si[NP];
-    covan_opts_default(&o);
-    o.every_s = 1e9;
-    for (i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "--help") == 0) {
-            puts("usage: covan_mc [covan plan options] [--md] [--label TEXT] RUN.json ...\n"
-                 "  RUN.json: host_sim --out files of runs of one plan and profile (sc_gen seeds);\n"
-                 "  the plan options must describe the same plan (covan --help)");
-            return 0;
-        } else if (strcmp(argv[i], "--md") == 0) {
-            md = 1;
-        } else if (strcmp(argv[i], "--label") == 0 && i + 1 < argc) {
-            label = argv[++i];
-        } else if ((rc = covan_parse_opt(&o, argc, argv, &i)) != 0) {
-            if (rc < 0) {
-                return 2;
-            }
-        } else if (strncmp(argv[i], "--", 2) == 0) {
-            fprintf(stderr, "covan_mc: unknown option %s\n", argv[i]);
-            return 2;
-        } else {
-            files[nfiles++] = argv[i];
-        }
-    }
-    if (nfiles < 2) {
-        fprintf(stderr, "covan_mc: at least two run files needed\n");
-        return 2;
-    }
-    if (covan_run(&o, &out, NULL, NULL) != 0) {
-        fprintf(stderr, "covan_mc: covariance run failed\n");
-        return 1;
-    }
+    double si[NP];
+    int i, k;
     for (k = 0; k < NP; k++) {
         si[k] = (double)sc_state_info(SC_N_NAV + k)->si_per_unit;
     }
@@ -256,119 +226,196 @@ int main(int argc, char **argv)
             return 1;
         }
         for (k = 0; k < NP; k++) {
-            if (par[k].have) {
-                const double e = (par[k].est - par[k].truth) / si[k];
-                s2[k] += e * e;
-                sum[k] += e;
-                fsig[k] += par[k].sig / si[k];
-                cnt[k]++;
-                if (fabs(par[k].sig0 / si[k] - out.sigma0[k]) > 1e-6 * out.sigma0[k]) {
-                    fprintf(stderr, "covan_mc: %s: %s a priori sigma differs from covan's "
-                            "(another grade?)\n", files[i], sc_state_info(SC_N_NAV + k)->name);
-                    return 1;
-                }
-            }
-        }
-        nrun++;
-    }
-    /* the band for N runs */
-    lo = sqrt(chi2_quantile(nrun, 0.025) / nrun);
-    hi = sqrt(chi2_quantile(nrun, 0.975) / nrun);
-    {
-        char gname[32][48];
-        int gn = 0, gin[32] = {0}, gtot[32] = {0}, gidx[NP];
-        double gs2[32] = {0};
-        int n_in = 0, n_hi = 0, n_lo = 0, n_p = 0, n_bias = 0, m_all = 0;
-        double pooled = 0.0, hs_dev = 0.0;
-        const double bias_b = 1.959964 / sqrt((double)nrun);
-        char outl[4096] = "";
-        size_t ol = 0;
-        printf("%s%s%d runs; 95 %% band of RMS(error)/sigma for %d runs: [%.3f, %.3f] "
-               "(sqrt(chi2_{N,0.025}/N) .. sqrt(chi2_{N,0.975}/N)); mean(error)/sigma band +-%.3f\n",
-               label, *label ? ": " : "", nrun, nrun, lo, hi, bias_b);
-        if (md) {
-            printf("\n| parameter | covan sigma | RMS(error) | ratio | band | mean error / sigma | host_sim sigma / covan sigma |\n"
-                   "|---|---:|---:|---:|:---:|---:|---:|\n");
-        } else {
-            printf("%-18s %12s %12s %7s %-9s %9s %9s  %s\n", "parameter", "covan_sigma", "rms_error",
-                   "ratio", "band", "mean/sig", "hs/covan", "unit");
-        }
-        for (k = 0; k < NP; k++) {
-            const char *name = sc_state_info(SC_N_NAV + k)->name;
-            char g[48];
-            int j;
-            double r, mb, fr;
-            const char *flag;
-            if (cnt[k] != nrun) {
+            double e;
+            if (!par[k].have) {
                 continue;
             }
-            r = sqrt(s2[k] / cnt[k]) / out.sigma[k];
-            mb = sum[k] / cnt[k] / out.sigma[k];
-            fr = fsig[k] / cnt[k] / out.sigma[k];
-            flag = r > hi ? "HIGH" : (r < lo ? "LOW" : "in");
-            n_p++;
-            n_in += r >= lo && r <= hi;
-            n_hi += r > hi;
-            n_lo += r < lo;
-            n_bias += fabs(mb) > bias_b;
-            pooled += r * r;
-            hs_dev = fmax(hs_dev, fabs(fr - 1.0));
-            m_all += cnt[k];
-            if (r < lo || r > hi) {
-                int w = snprintf(outl + ol, sizeof outl - ol, "%s%s %.2f", ol ? ", " : "", name, r);
-                if (w > 0 && (size_t)w < sizeof outl - ol) {
-                    ol += (size_t)w;
-                }
-            }
-            group_of(name, g, sizeof g);
-            for (j = 0; j < gn && strcmp(gname[j], g) != 0; j++) {
-            }
-            if (j == gn && gn < 32) {
-                strcpy(gname[gn++], g);
-            }
-            gidx[k] = j;
-            gtot[j]++;
-            gin[j] += r >= lo && r <= hi;
-            gs2[j] += r * r;
-            if (md) {
-                printf("| %s | %.4g %s | %.4g | %.3f | %s | %+.3f%s | %.4f |\n", name, out.sigma[k],
-                       sc_state_info(SC_N_NAV + k)->eng_unit, sqrt(s2[k] / cnt[k]), r,
-                       r > hi ? "**high**" : (r < lo ? "**low**" : "in"), mb,
-                       fabs(mb) > bias_b ? " (!)" : "", fr);
-            } else {
-                printf("%-18s %12.4g %12.4g %7.3f %-9s %+9.3f %9.4f  %s\n", name, out.sigma[k],
-                       sqrt(s2[k] / cnt[k]), r, flag, mb, fr, sc_state_info(SC_N_NAV + k)->eng_unit);
+            e = (par[k].est - par[k].truth) / si[k];
+            m->s2[k] += e * e;
+            m->sum[k] += e;
+            m->fsig[k] += par[k].sig / si[k];
+            m->cnt[k]++;
+            if (fabs(par[k].sig0 / si[k] - out->sigma0[k]) > 1e-6 * out->sigma0[k]) {
+                fprintf(stderr, "covan_mc: %s: %s a priori sigma differs from covan's "
+                        "(another grade?)\n", files[i], sc_state_info(SC_N_NAV + k)->name);
+                return 1;
             }
         }
-        (void)gidx;
-        /* pooled ratio of a group of k parameters: its band if their errors
-         * were independent (N k degrees of freedom; they are correlated, so
-         * the real band is wider) */
-        if (md) {
-            printf("\n| group | parameters inside the band | pooled ratio | band if independent |\n|---|---:|---:|:---:|\n");
-        } else {
-            printf("\n%-16s %8s %8s  %s\n", "group", "inside", "pooled", "band(indep)");
-        }
-        for (i = 0; i < gn; i++) {
-            const double dof = (double)nrun * gtot[i];
-            const double glo = sqrt(chi2_quantile(dof, 0.025) / dof);
-            const double ghi = sqrt(chi2_quantile(dof, 0.975) / dof);
-            const double pr = sqrt(gs2[i] / gtot[i]);
-            if (md) {
-                printf("| %s | %d of %d | %.3f%s | [%.3f, %.3f] |\n", gname[i], gin[i], gtot[i], pr,
-                       pr < glo || pr > ghi ? " (!)" : "", glo, ghi);
-            } else {
-                printf("%-16s %4d of %d %8.3f%s  [%.3f, %.3f]\n", gname[i], gin[i], gtot[i], pr,
-                       pr < glo || pr > ghi ? " !" : "  ", glo, ghi);
-            }
-        }
-        printf("\nSUMMARY runs %d params %d inside %d high %d low %d band %.3f %.3f "
-               "pooled %.3f mean_flagged %d p_outside %.3g hs_sigma_dev %.4f\n",
-               nrun, n_p, n_in, n_hi, n_lo, lo, hi, sqrt(pooled / n_p), n_bias,
-               binom_tail(n_p, 0.05, n_p - n_in), hs_dev);
-        printf("OUTSIDE %s\n", ol ? outl : "-");
-        (void)m_all;
+        m->nrun++;
     }
+    return 0;
+}
+
+/* The summary over the parameters and their groups (acc.bias, ...). */
+typedef struct {
+    char gname[32][48];
+    int gn, gin[32], gtot[32];
+    double gs2[32];
+    int n_in, n_hi, n_lo, n_p, n_bias;
+    double pooled, hs_dev, lo, hi, bias_b;
+    char outl[4096];
+    size_t ol;
+} mc_sum_t;
+
+static void add_outside(mc_sum_t *u, const char *name, double r)
+{
+    int w = snprintf(u->outl + u->ol, sizeof u->outl - u->ol, "%s%s %.2f", u->ol ? ", " : "",
+                     name, r);
+    if (w > 0 && (size_t)w < sizeof u->outl - u->ol) {
+        u->ol += (size_t)w;
+    }
+}
+
+static void add_to_group(mc_sum_t *u, const char *name, int in, double r)
+{
+    char g[48];
+    int j;
+    group_of(name, g, sizeof g);
+    for (j = 0; j < u->gn && strcmp(u->gname[j], g) != 0; j++) {
+    }
+    if (j == u->gn && u->gn < 32) {
+        strcpy(u->gname[u->gn++], g);
+    }
+    u->gtot[j]++;
+    u->gin[j] += in;
+    u->gs2[j] += r * r;
+}
+
+/* One parameter's row, and its share of the summary. */
+static void param_row(mc_sum_t *u, const mc_acc_t *m, const covan_out_t *out, int k, int md)
+{
+    const char *name = sc_state_info(SC_N_NAV + k)->name;
+    const char *unit = sc_state_info(SC_N_NAV + k)->eng_unit;
+    const double rms = sqrt(m->s2[k] / m->cnt[k]);
+    const double r = rms / out->sigma[k];
+    const double mb = m->sum[k] / m->cnt[k] / out->sigma[k];
+    const double fr = m->fsig[k] / m->cnt[k] / out->sigma[k];
+    const int high = r > u->hi, low = r < u->lo, in = !high && !low;
+    const int biased = fabs(mb) > u->bias_b;
+    u->n_p++;
+    u->n_in += in;
+    u->n_hi += high;
+    u->n_lo += low;
+    u->n_bias += biased;
+    u->pooled += r * r;
+    u->hs_dev = fmax(u->hs_dev, fabs(fr - 1.0));
+    if (!in) {
+        add_outside(u, name, r);
+    }
+    add_to_group(u, name, in, r);
+    if (md) {
+        printf("| %s | %.4g %s | %.4g | %.3f | %s | %+.3f%s | %.4f |\n", name, out->sigma[k], unit,
+               rms, r, high ? "**high**" : (low ? "**low**" : "in"), mb, biased ? " (!)" : "", fr);
+    } else {
+        printf("%-18s %12.4g %12.4g %7.3f %-9s %+9.3f %9.4f  %s\n", name, out->sigma[k], rms, r,
+               high ? "HIGH" : (low ? "LOW" : "in"), mb, fr, unit);
+    }
+}
+
+/* pooled ratio of a group of k parameters: its band if their errors were
+ * independent (N k degrees of freedom; they are correlated, so the real
+ * band is wider) */
+static void group_table(const mc_sum_t *u, int nrun, int md)
+{
+    int i;
+    if (md) {
+        printf("\n| group | parameters inside the band | pooled ratio | band if independent |\n|---|---:|---:|:---:|\n");
+    } else {
+        printf("\n%-16s %8s %8s  %s\n", "group", "inside", "pooled", "band(indep)");
+    }
+    for (i = 0; i < u->gn; i++) {
+        const double dof = (double)nrun * u->gtot[i];
+        const double glo = sqrt(chi2_quantile(dof, 0.025) / dof);
+        const double ghi = sqrt(chi2_quantile(dof, 0.975) / dof);
+        const double pr = sqrt(u->gs2[i] / u->gtot[i]);
+        const int off = pr < glo || pr > ghi;
+        if (md) {
+            printf("| %s | %d of %d | %.3f%s | [%.3f, %.3f] |\n", u->gname[i], u->gin[i],
+                   u->gtot[i], pr, off ? " (!)" : "", glo, ghi);
+        } else {
+            printf("%-16s %4d of %d %8.3f%s  [%.3f, %.3f]\n", u->gname[i], u->gin[i], u->gtot[i],
+                   pr, off ? " !" : "  ", glo, ghi);
+        }
+    }
+}
+
+static void report(const mc_acc_t *m, const covan_out_t *out, const char *label, int md)
+{
+    static mc_sum_t u;
+    const int nrun = m->nrun;
+    int k;
+    memset(&u, 0, sizeof u);
+    /* the band for N runs */
+    u.lo = sqrt(chi2_quantile(nrun, 0.025) / nrun);
+    u.hi = sqrt(chi2_quantile(nrun, 0.975) / nrun);
+    u.bias_b = 1.959964 / sqrt((double)nrun);
+    printf("%s%s%d runs; 95 %% band of RMS(error)/sigma for %d runs: [%.3f, %.3f] "
+           "(sqrt(chi2_{N,0.025}/N) .. sqrt(chi2_{N,0.975}/N)); mean(error)/sigma band +-%.3f\n",
+           label, *label ? ": " : "", nrun, nrun, u.lo, u.hi, u.bias_b);
+    if (md) {
+        printf("\n| parameter | covan sigma | RMS(error) | ratio | band | mean error / sigma | host_sim sigma / covan sigma |\n"
+               "|---|---:|---:|---:|:---:|---:|---:|\n");
+    } else {
+        printf("%-18s %12s %12s %7s %-9s %9s %9s  %s\n", "parameter", "covan_sigma", "rms_error",
+               "ratio", "band", "mean/sig", "hs/covan", "unit");
+    }
+    for (k = 0; k < NP; k++) {
+        if (m->cnt[k] == nrun) {
+            param_row(&u, m, out, k, md);
+        }
+    }
+    group_table(&u, nrun, md);
+    printf("\nSUMMARY runs %d params %d inside %d high %d low %d band %.3f %.3f "
+           "pooled %.3f mean_flagged %d p_outside %.3g hs_sigma_dev %.4f\n",
+           nrun, u.n_p, u.n_in, u.n_hi, u.n_lo, u.lo, u.hi, sqrt(u.pooled / u.n_p), u.n_bias,
+           binom_tail(u.n_p, 0.05, u.n_p - u.n_in), u.hs_dev);
+    printf("OUTSIDE %s\n", u.ol ? u.outl : "-");
+}
+
+int main(int argc, char **argv)
+{
+    covan_opts_t o;
+    covan_out_t out;
+    const char *label = "";
+    int md = 0, rc, nfiles = 0;
+    char **files = calloc((size_t)argc, sizeof *files);
+    static mc_acc_t m;
+    sch_opt_t plan[COVAN_N_OPTS];
+    const sch_opt_t own[] = {
+        {SCH_OPT("--md", SCH_OPT_SET, 0, 0, &md, NULL, "tables as Markdown")},
+        {SCH_OPT("--label", SCH_OPT_STRING, 0, 200, &label, "TEXT",
+                 "prefix of the first line")},
+        {SCH_OPT_END},
+    };
+    const sch_opt_t *const tabs[] = {plan, own, NULL};
+    char err[300];
+    covan_opts_default(&o);
+    o.every_s = 1e9;
+    covan_opt_rows(&o, plan);
+    rc = sch_opts_parse(tabs, argc, argv, files, argc, &nfiles, err, sizeof err);
+    if (rc == SCH_OPTS_HELP) {
+        puts("usage: covan_mc [covan plan options] [--md] [--label TEXT] RUN.json ...\n"
+             "  RUN.json: host_sim --out files of runs of one plan and profile (sc_gen seeds);\n"
+             "  the plan options must describe the same plan (covan --help)");
+        sch_opts_usage(stdout, tabs, COVAN_USAGE_COL);
+        return 0;
+    }
+    if (rc != SCH_OPTS_OK) {
+        fprintf(stderr, "covan_mc: %s (--help lists the options)\n", err);
+        return 2;
+    }
+    if (nfiles < 2) {
+        fprintf(stderr, "covan_mc: at least two run files needed\n");
+        return 2;
+    }
+    if (covan_run(&o, &out, NULL, NULL) != 0) {
+        fprintf(stderr, "covan_mc: covariance run failed\n");
+        return 1;
+    }
+    if (accumulate(files, nfiles, &out, &m) != 0) {
+        return 1;
+    }
+    report(&m, &out, label, md);
     covan_out_free(&out);
     free(files);
     return 0;

@@ -7,28 +7,40 @@
 #include <time.h>
 #include "covan_opt.h"
 
-static void usage(void)
+#define PATH_CHARS 4096.0
+
+static void usage(const sch_opt_t *const *tabs)
 {
     puts("usage: covan_opt [options]\n"
          "Searches the shortest plan whose final sigmas meet a target, with the\n"
          "covariance run (covan) as the objective; prints it against the paper's plan.\n"
-         "  --target tc10|all10|FILE    tc10: every temperature coefficient >= RATIO x below\n"
-         "                              a priori (default); all10: every parameter; FILE: the\n"
-         "                              sigmas of a covan --write-sigmas file (times --factor)\n"
-         "  --ratio R                   the x of tc10/all10 (10)\n"
-         "  --factor F                  target file sigmas times F (1)\n"
-         "  --max-len N                 longest cycle order searched exhaustively (4; 3..5)\n"
-         "  --tables one|two|both       free plans on a one-axis (re-mount) and/or two-axis table\n"
-         "  --no-insert --no-descent    skip the refinements; --no-gen: skip sc_gen's families\n"
-         "  --no-blocks                 free plans: not the (x, y, z) x 2, x 3 orders\n"
-         "  --order AXES                free plans: only this cycle order (e.g. xyzx)\n"
-         "  --top N                     orders refined (2)\n"
-         "  --t-rotate-max S            longest rotation tried (900)\n"
-         "  --log FILE|-                progress lines\n"
-         "Plan and profile options as for covan (the reference plan is the one they give,\n"
-         "the paper's three-cycles plan by default; --t-initial, --t-remount, --t-reorient,\n"
-         "--rate, --grade, --profile / --temp-csv are kept in the search):");
-    covan_opts_usage(stdout);
+         "Plan and profile options are as for covan (the reference plan is the one they\n"
+         "give, the paper's three-cycles plan by default; --t-initial, --t-remount,\n"
+         "--t-reorient, --rate, --grade, --profile / --temp-csv are kept in the search).\n"
+         "Numbers in [min, max] are the ranges the options accept.");
+    sch_opts_usage(stdout, tabs, COVAN_USAGE_COL);
+}
+
+static int order_of(const char *v, void *dst, char *why, size_t n)
+{
+    const size_t l = strlen(v);
+    if (l < 3 || l > 5 || strspn(v, "xyz") != l) {
+        snprintf(why, n, "3 to 5 of the axes x, y, z (e.g. xyzx), not '%s'", v);
+        return -1;
+    }
+    *(const char **)dst = v;
+    return 0;
+}
+
+static int log_of(const char *v, void *dst, char *why, size_t n)
+{
+    FILE *f = strcmp(v, "-") == 0 ? stderr : fopen(v, "w");
+    if (f == NULL) {
+        snprintf(why, n, "cannot write %s", v);
+        return -1;
+    }
+    *(FILE **)dst = f;
+    return 0;
 }
 
 static void line(const char *tag, const covan_opts_t *o, const covan_eval_t *e, int found)
@@ -49,6 +61,56 @@ static void line(const char *tag, const covan_opts_t *o, const covan_eval_t *e, 
     }
 }
 
+static void print_target(const covan_opts_t *o, int is_ratio, const char *target, double x)
+{
+    const char *grade = o->grade == SC_GRADE_NAV ? "nav" : "mems";
+    if (is_ratio) {
+        printf("target: every %s sigma0/sigma >= %g; profile %s, grade %s\n",
+               target[0] == 't' ? "temperature coefficient" : "parameter", x,
+               covan_profile_name(o->profile), grade);
+    } else {
+        printf("target: the sigmas of %s times %g; profile %s, grade %s\n", target, x,
+               covan_profile_name(o->profile), grade);
+    }
+}
+
+/* The operator form of the free plan and of the best sc_gen plan. */
+static void print_plans(const covan_search_t *s, const covan_best_t *gen, const covan_best_t *fr)
+{
+    printf("\noperator form of the free plan:\n");
+    covan_print_plan(stdout, &fr->o);
+    if (s->gen_families && gen->e.ok) {
+        printf("\noperator form of the best sc_gen plan:\n");
+        covan_print_plan(stdout, &gen->o);
+    }
+}
+
+/* The free plan re-evaluated exactly as printed: its arguments parsed back. */
+static int check_printed(const covan_opts_t *o, const covan_best_t *fr, const covan_target_t *t)
+{
+    covan_opts_t back = *o;
+    covan_eval_t e2;
+    char args[2048], *argv2[256], *p;
+    int n = 1, i;
+    covan_format_plan_args(&fr->o, args, sizeof args);
+    for (p = strtok(args, " "); p != NULL && n < 255; p = strtok(NULL, " ")) {
+        argv2[n++] = p;
+    }
+    argv2[0] = "covan";
+    for (i = 1; i < n; i++) {
+        if (covan_parse_opt(&back, n, argv2, &i) <= 0) {
+            fprintf(stderr, "covan_opt: the printed plan does not parse back\n");
+            return 1;
+        }
+    }
+    if (covan_eval(&back, t, &e2) != 0) {
+        fprintf(stderr, "covan_opt: the printed plan does not run\n");
+        return 1;
+    }
+    printf("check    printed free plan re-run: length %.0f s, margin %.3f\n", e2.len, e2.margin);
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     covan_opts_t o;
@@ -58,62 +120,61 @@ int main(int argc, char **argv)
     covan_eval_t ref;
     const char *target = "tc10";
     double ratio = 10.0, factor = 1.0, wall;
-    int i, rc;
+    int rc, is_ratio;
     struct timespec w0, w1;
+    static const int tables[] = {1, 2, 3};
+    sch_opt_t plan[COVAN_N_OPTS];
+    const sch_opt_t own[] = {
+        {SCH_OPT("--target", SCH_OPT_STRING, 1, PATH_CHARS, &target, "tc10|all10|FILE",
+                 "tc10: every temperature coefficient >= RATIO x below\n"
+                 "a priori (default); all10: every parameter; FILE: the\n"
+                 "sigmas of a covan --write-sigmas file (times --factor)")},
+        {SCH_OPT("--ratio", SCH_OPT_REAL, 1e-3, 1e6, &ratio, "R", "the x of tc10/all10 (10)")},
+        {SCH_OPT("--factor", SCH_OPT_REAL, 1e-6, 1e6, &factor, "F",
+                 "target file sigmas times F (1)")},
+        {SCH_OPT("--max-len", SCH_OPT_INT, 3, 5, &s.max_len, "N",
+                 "longest cycle order searched exhaustively (4)")},
+        {SCH_OPT("--tables", SCH_OPT_CHOICE, 0, 0, &s.tables, "one|two|both",
+                 "free plans on a one-axis (re-mount) and/or two-axis table"),
+         .choices = "one|two|both", .values = tables},
+        {SCH_OPT("--no-insert", SCH_OPT_CLEAR, 0, 0, &s.insert, NULL,
+                 "skip the one-more-cycle refinement")},
+        {SCH_OPT("--no-descent", SCH_OPT_CLEAR, 0, 0, &s.descent, NULL,
+                 "skip the coordinate descent on durations")},
+        {SCH_OPT("--no-gen", SCH_OPT_CLEAR, 0, 0, &s.gen_families, NULL,
+                 "skip sc_gen's families")},
+        {SCH_OPT("--no-blocks", SCH_OPT_CLEAR, 0, 0, &s.block_orders, NULL,
+                 "free plans: not the (x, y, z) x 2, x 3 orders")},
+        {SCH_OPT("--order", SCH_OPT_CALL, 0, 0, &s.only_order, "AXES",
+                 "free plans: only this cycle order (e.g. xyzx; 3 to 5 axes)"), .fn = order_of},
+        {SCH_OPT("--top", SCH_OPT_INT, 1, 100, &s.top, "N", "orders refined (2)")},
+        {SCH_OPT("--t-rotate-max", SCH_OPT_REAL, 1, 1e5, &s.t_rotate_max, "S",
+                 "longest rotation tried (900)")},
+        {SCH_OPT("--log", SCH_OPT_CALL, 0, 0, &s.log, "FILE|-", "progress lines"), .fn = log_of},
+        {SCH_OPT_END},
+    };
+    const sch_opt_t *const tabs[] = {own, plan, NULL};
+    char err[300];
     covan_opts_default(&o);
     covan_search_default(&s);
-    for (i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
-#define ARG(name) (strcmp(a, name) == 0 && v != NULL && (++i, 1))
-        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
-            usage();
-            return 0;
-        } else if (strcmp(a, "--no-insert") == 0) {
-            s.insert = 0;
-        } else if (strcmp(a, "--no-descent") == 0) {
-            s.descent = 0;
-        } else if (strcmp(a, "--no-blocks") == 0) {
-            s.block_orders = 0;
-        } else if (strcmp(a, "--no-gen") == 0) {
-            s.gen_families = 0;
-        } else if ((rc = covan_parse_opt(&o, argc, argv, &i)) != 0) {
-            if (rc < 0) {
-                return 2;
-            }
-        } else if (ARG("--target")) {
-            target = v;
-        } else if (ARG("--ratio")) {
-            ratio = atof(v);
-        } else if (ARG("--factor")) {
-            factor = atof(v);
-        } else if (ARG("--max-len")) {
-            s.max_len = atoi(v);
-        } else if (ARG("--order")) {
-            s.only_order = v;
-            s.max_len = (int)strlen(v) > s.max_len ? (int)strlen(v) : s.max_len;
-        } else if (ARG("--top")) {
-            s.top = atoi(v);
-        } else if (ARG("--t-rotate-max")) {
-            s.t_rotate_max = atof(v);
-        } else if (ARG("--tables")) {
-            s.tables = strcmp(v, "one") == 0 ? 1 : (strcmp(v, "two") == 0 ? 2 : 3);
-        } else if (ARG("--log")) {
-            s.log = strcmp(v, "-") == 0 ? stderr : fopen(v, "w");
-        } else {
-            fprintf(stderr, "covan_opt: unknown or incomplete option %s (--help)\n", a);
-            return 2;
-        }
-#undef ARG
+    covan_opt_rows(&o, plan);
+    rc = sch_opts_parse(tabs, argc, argv, NULL, 0, NULL, err, sizeof err);
+    if (rc == SCH_OPTS_HELP) {
+        usage(tabs);
+        return 0;
     }
-    if (s.max_len < 3 || s.max_len > 5 || !(ratio > 0.0) || !(factor > 0.0)) {
-        fprintf(stderr, "covan_opt: --max-len 3..5, --ratio and --factor > 0\n");
+    if (rc != SCH_OPTS_OK) {
+        fprintf(stderr, "covan_opt: %s (--help lists the options)\n", err);
         return 2;
     }
-    if (strcmp(target, "tc10") == 0 || strcmp(target, "all10") == 0) {
+    if (s.only_order != NULL && (int)strlen(s.only_order) > s.max_len) {
+        s.max_len = (int)strlen(s.only_order); /* --order longer than --max-len */
+    }
+    is_ratio = strcmp(target, "tc10") == 0 || strcmp(target, "all10") == 0;
+    if (is_ratio) {
         covan_target_ratio(&t, o.grade, ratio, target[0] == 't');
     } else if (covan_target_file(&t, target, factor) != 0) {
-        fprintf(stderr, "covan_opt: cannot read target sigmas %s\n", target);
+        fprintf(stderr, "covan_opt: --target: cannot read target sigmas %s\n", target);
         return 2;
     }
     clock_gettime(CLOCK_MONOTONIC, &w0);
@@ -121,50 +182,17 @@ int main(int argc, char **argv)
         fprintf(stderr, "covan_opt: the reference plan does not run\n");
         return 1;
     }
-    if (strcmp(target, "tc10") == 0 || strcmp(target, "all10") == 0) {
-        printf("target: every %s sigma0/sigma >= %g; profile %s, grade %s\n",
-               target[0] == 't' ? "temperature coefficient" : "parameter", ratio,
-               covan_profile_name(o.profile), o.grade == SC_GRADE_NAV ? "nav" : "mems");
-    } else {
-        printf("target: the sigmas of %s times %g; profile %s, grade %s\n", target, factor,
-               covan_profile_name(o.profile), o.grade == SC_GRADE_NAV ? "nav" : "mems");
-    }
+    print_target(&o, is_ratio, target, is_ratio ? ratio : factor);
     line("ref", &o, &ref, ref.margin >= 1.0);
     covan_search(&o, &t, &s, &gen, &fr);
     if (s.gen_families) {
         line("gen", &gen.o, &gen.e, gen.found);
     }
     line("free", &fr.o, &fr.e, fr.found);
-    {
-        /* re-evaluated exactly as printed: parse the printed arguments back */
-        covan_opts_t back;
-        covan_eval_t e2;
-        char args[2048], *argv2[256], *p;
-        int n = 1;
-        covan_format_plan_args(&fr.o, args, sizeof args);
-        back = o;
-        for (p = strtok(args, " "); p != NULL && n < 255; p = strtok(NULL, " ")) {
-            argv2[n++] = p;
-        }
-        argv2[0] = "covan";
-        for (i = 1; i < n; i++) {
-            if (covan_parse_opt(&back, n, argv2, &i) <= 0) {
-                fprintf(stderr, "covan_opt: the printed plan does not parse back\n");
-                return 1;
-            }
-        }
-        if (covan_eval(&back, &t, &e2) != 0) {
-            fprintf(stderr, "covan_opt: the printed plan does not run\n");
-            return 1;
-        }
-        printf("check    printed free plan re-run: length %.0f s, margin %.3f\n", e2.len, e2.margin);
+    if (check_printed(&o, &fr, &t) != 0) {
+        return 1;
     }
-    printf("\noperator form of the free plan:\n");
-    covan_print_plan(stdout, &fr.o);
-    if (s.gen_families && gen.e.ok) {
-        printf("\noperator form of the best sc_gen plan:\n");
-        covan_print_plan(stdout, &gen.o);
-    }
+    print_plans(&s, &gen, &fr);
     clock_gettime(CLOCK_MONOTONIC, &w1);
     {
         const long ne = covan_eval_count(&wall);

@@ -1,8 +1,8 @@
 /* gen_opts.c - command line of the generator (gen_opts.h). */
-#include <errno.h>
 #include <stdlib.h>
 #include <string.h>
 #include "sch_text.h"
+#include "sch_opts.h"
 #include "gen_opts.h"
 #include "gen_truth.h"
 
@@ -21,208 +21,157 @@ void gen_opts_default(gen_opts_t *o)
     o->imu_rate_hz = 100.0;
 }
 
+static int grade_of(const char *v, void *dst, char *why, size_t n)
+{
+    snprintf(why, n, "nav or mems, not '%s'", v);
+    return sch_text_grade(v, (sc_grade_t *)dst);
+}
+
+static int profile_of(const char *v, void *dst, char *why, size_t n)
+{
+    snprintf(why, n, "unknown profile '%s'", v);
+    return gen_profile_parse(v, (gen_profile_t *)dst);
+}
+
+static int plan_of(const char *v, void *dst, char *why, size_t n)
+{
+    static const gen_plan_kind_t kinds[] = {GEN_PLAN_THREE_CYCLES, GEN_PLAN_MULTI_AXIS,
+                                            GEN_PLAN_CUSTOM};
+    static const char *const names[] = {"three-cycles", "multi-axis", "custom"};
+    size_t k;
+    for (k = 0; k < sizeof kinds / sizeof kinds[0]; k++) {
+        if (strcmp(v, names[k]) == 0) {
+            ((gen_plan_t *)dst)->kind = kinds[k];
+            return 0;
+        }
+    }
+    snprintf(why, n, "three-cycles, multi-axis or custom, not '%s'", v);
+    return -1;
+}
+
+static int cycles_of(const char *v, void *dst, char *why, size_t n)
+{
+    gen_plan_t *p = dst;
+    p->n_cycles = sc_sim_parse_cycles(v, p->t_pause > 0.0 ? p->t_pause : 20.0, p->cyc,
+                                      SC_SIM_MAX_CYCLES);
+    if (p->n_cycles < 1) {
+        snprintf(why, n, "A:R[:P[:W]],... with A = x|y|z, at most %d, not '%s'",
+                 SC_SIM_MAX_CYCLES, v);
+        return -1;
+    }
+    p->kind = GEN_PLAN_CUSTOM;
+    return 0;
+}
+
+#define GEN_N_OPTS 32
+#define PATH_CHARS 4096.0
+#define S_MAX 1e6 /* the longest plan segment, s */
+
+/* sc_gen's options, their ranges and where they go (in o). */
+static void table(gen_opts_t *o, sch_opt_t t[GEN_N_OPTS])
+{
+    static const int axes[] = {1, 2};
+    const sch_opt_t rows[] = {
+        {SCH_OPT("--lcm", SCH_OPT_OPTSTRING, 1, PATH_CHARS, &o->url, "[URL]",
+         "live LCM (default URL: $LCM_DEFAULT_URL or LCM's default)"), .seen = &o->live},
+        {SCH_OPT("--log", SCH_OPT_STRING, 1, PATH_CHARS, &o->log_path, "FILE",
+         "write an LCM log file (lcm-logger format), deterministic")},
+        {SCH_OPT("--speed", SCH_OPT_REAL, 0, 1e6, &o->speed, "X",
+         "live: X times real time (default 60; 0: as fast as possible)")},
+        {SCH_OPT("--grade", SCH_OPT_CALL, 0, 0, &o->grade, "nav|mems",
+         "truth drawn from this grade's a priori sigmas (default nav)"), .fn = grade_of},
+        {SCH_OPT("--seed", SCH_OPT_I64, 0, 9.2e18, &o->seed, "N", "random seed (default 1)")},
+        {SCH_OPT("--units", SCH_OPT_INT, 1, SC_SIM_MAX_UNITS, &o->units, "N",
+         "units on the table, unit_id 1..N (default 1)")},
+        {SCH_OPT("--profile", SCH_OPT_CALL, 0, 0, &o->profile, "P",
+         "self-heating|chamber|constant|single-exp|ramp"), .fn = profile_of},
+        {SCH_OPT("--plan", SCH_OPT_CALL, 0, 0, &o->plan, "P",
+         "three-cycles (one-axis table, manual re-mounts) | multi-axis\n"
+         "| custom (with --cycles)"), .fn = plan_of},
+        {SCH_OPT("--cycles", SCH_OPT_CALL, 0, 0, &o->plan, "A:R[:P[:W]],...",
+         "custom plan: cycles in this order (A = x|y|z along the\n"
+         "table axis, R each rotation s, P pauses s (default --t-pause\n"
+         "or 20), W extra wait s); what covan and covan_opt print"), .fn = cycles_of},
+        {SCH_OPT("--table", SCH_OPT_CHOICE, 0, 0, &o->plan.table_axes, "T",
+         "custom plan: one-axis (re-mounts) | two-axis (--t-reorient S)"),
+         .choices = "one-axis|two-axis", .values = axes},
+        {SCH_OPT("--duration", SCH_OPT_REAL, 0, 1e7, &o->plan.duration, "S",
+         "scale the plan to S seconds (0: its natural length)")},
+        {SCH_OPT("--rate", SCH_OPT_REAL, 0.01, 1000, &o->plan.rate_deg_s, "DEG_S",
+         "rotation rate (default 10 deg/s)")},
+        {SCH_OPT("--t-initial", SCH_OPT_REAL, 0, S_MAX, &o->plan.t_initial, "S",
+         "initial static period (default: the simulator's)")},
+        {SCH_OPT("--t-pause", SCH_OPT_REAL, 0, S_MAX, &o->plan.t_pause, "S", "pauses")},
+        {SCH_OPT("--t-rotate", SCH_OPT_REAL, 0, S_MAX, &o->plan.t_rotate, "S", "rotations")},
+        {SCH_OPT("--t-remount", SCH_OPT_REAL, 0, S_MAX, &o->plan.t_remount, "S", "re-mounts")},
+        {SCH_OPT("--t-reorient", SCH_OPT_REAL, 0, S_MAX, &o->plan.t_reorient, "S",
+         "custom two-axis plan: axis changes")},
+        {SCH_OPT("--blocks", SCH_OPT_INT, 1, 1000, &o->plan.blocks, "N",
+         "multi-axis: blocks of x, y, z cycles")},
+        {SCH_OPT("--gap", SCH_OPT_SET, 0, 0, &o->plan.remount_gap, NULL,
+         "re-mounts as data gaps instead of a slow tumble")},
+        {SCH_OPT("--imu-rate", SCH_OPT_REAL, 10, 10000, &o->imu_rate_hz, "HZ",
+         "IMU sample rate (default 100)")},
+        {SCH_OPT("--lever", SCH_OPT_SET, 0, 0, &o->lever, NULL,
+         "lever arms from the rotation centre (truth: lever.x..z)")},
+        {SCH_OPT("--drop", SCH_OPT_REAL, 0, 0.99, &o->drop, "P",
+         "probability that an IMU sample is lost (default 0)")},
+        {SCH_OPT("--tilt", SCH_OPT_REAL, -30, 30, &o->tilt_deg, "DEG",
+         "table axis above horizontal (default 0.3; the method needs a\n"
+         "nearly horizontal axis)"), .seen = &o->have_tilt},
+        {SCH_OPT("--gyro-bi", SCH_OPT_REAL, 0, 1e4, &o->gyro_bi_degh, "DEG_H",
+         "gyro bias instability (Gauss-Markov, 600 s; default 0)")},
+        {SCH_OPT("--acc-bi", SCH_OPT_REAL, 0, 1e3, &o->acc_bi_mg, "MG",
+         "accelerometer bias instability (Gauss-Markov, 600 s; default 0)")},
+        {SCH_OPT("--ideal", SCH_OPT_SET, 0, 0, &o->ideal, NULL, "no noise and (almost) no quantisation")},
+        {SCH_OPT("--utime0", SCH_OPT_I64, 0, 9.2e18, &o->utime0, "US",
+         "utime of the start (default 0 for logs, now when live)"), .seen = &o->have_utime0},
+        {SCH_OPT("--truth", SCH_OPT_STRING, 1, PATH_CHARS, &o->truth_path, "FILE",
+         "sensor errors from FILE instead of drawn by seed: host_sim's\n"
+         "--out JSON (truth, else estimate; unit k takes unit_id k) or\n"
+         "text 'name value' lines, SI (docs/HOST.md)")},
+        {SCH_OPT("--write-truth", SCH_OPT_STRING, 1, PATH_CHARS, &o->write_truth_path, "FILE",
+         "write the truth used, as text 'name value' lines")},
+        {SCH_OPT("--quiet", SCH_OPT_SET, 0, 0, &o->quiet, NULL, "no summary on stderr")},
+        {SCH_OPT_END},
+    };
+    if (sizeof rows > GEN_N_OPTS * sizeof t[0]) {
+        abort(); /* GEN_N_OPTS is too small for the table */
+    }
+    memcpy(t, rows, sizeof rows);
+}
+
 void gen_opts_usage(FILE *f)
 {
+    gen_opts_t o;
+    sch_opt_t t[GEN_N_OPTS];
+    const sch_opt_t *const tabs[] = {t, NULL};
+    table(&o, t);
     fprintf(f,
         "usage: sc_gen (--lcm [URL] | --log FILE) [options]\n"
         "Simulates IMUs on a rough turntable (tools/sim) and publishes what they send\n"
         "(INTERFACES.md): imu_config_t at start and every second, imu_raw_t, temperature_t,\n"
         "turntable_t, the truth as params_t on SELFCAL_TRUTH, control_t \"end\" at the end.\n"
-        "  --lcm [URL]        live LCM (default URL: $LCM_DEFAULT_URL or LCM's default)\n"
-        "  --log FILE         write an LCM log file (lcm-logger format), deterministic\n"
-        "  --speed X          live: X times real time (default %g; 0: as fast as possible)\n"
-        "  --grade nav|mems   truth drawn from this grade's a priori sigmas (default nav)\n"
-        "  --seed N           random seed (default 1)\n"
-        "  --units N          units on the table, unit_id 1..N (default 1, at most %d)\n"
-        "  --profile P        self-heating|chamber|constant|single-exp|ramp\n"
-        "  --plan P           three-cycles (one-axis table, manual re-mounts) | multi-axis\n"
-        "                     | custom (with --cycles)\n"
-        "  --cycles A:R[:P[:W]],...  custom plan: cycles in this order (A = x|y|z along the\n"
-        "                     table axis, R each rotation s, P pauses s (default --t-pause\n"
-        "                     or 20), W extra wait s); what covan and covan_opt print\n"
-        "  --table T          custom plan: one-axis (re-mounts) | two-axis (--t-reorient S)\n"
-        "  --duration S       scale the plan to S seconds\n"
-        "  --rate DEG_S       rotation rate (default 10 deg/s)\n"
-        "  --t-initial S, --t-pause S, --t-rotate S, --t-remount S, --blocks N\n"
-        "                     plan segment lengths (default: the simulator's)\n"
-        "  --gap              re-mounts as data gaps instead of a slow tumble\n"
-        "  --imu-rate HZ      IMU sample rate (default 100)\n"
-        "  --lever            lever arms from the rotation centre (truth: lever.x..z)\n"
-        "  --drop P           probability that an IMU sample is lost (default 0)\n"
-        "  --tilt DEG         table axis above horizontal (default 0.3)\n"
-        "  --gyro-bi DEG_H, --acc-bi MG   bias instability (Gauss-Markov, 600 s; default 0)\n"
-        "  --ideal            no noise and (almost) no quantisation\n"
-        "  --utime0 US        utime of the start (default 0 for logs, now when live)\n"
-        "  --truth FILE       sensor errors from FILE instead of drawn by seed: host_sim's\n"
-        "                     --out JSON (truth, else estimate; unit k takes unit_id k) or\n"
-        "                     text 'name value' lines, SI (docs/HOST.md)\n"
-        "  --write-truth FILE write the truth used, as text 'name value' lines\n"
-        "  --quiet            no summary on stderr\n",
-        GEN_DEFAULT_SPEED, SC_SIM_MAX_UNITS);
-}
-
-static int integer(const char *s, long long *out)
-{
-    char *end;
-    errno = 0;
-    *out = strtoll(s, &end, 10);
-    return errno == 0 && end != s && *end == 0 ? 0 : -1;
+        "Numbers in [min, max] are the ranges the options accept.\n");
+    sch_opts_usage(f, tabs, 21);
 }
 
 int gen_opts_parse(int argc, char **argv, gen_opts_t *o, char *err, size_t n)
 {
-    int i;
-    for (i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        const char *v = i + 1 < argc ? argv[i + 1] : NULL;
-        double d = 0.0;
-        long long ll = 0;
-        int used = 1; /* consumes v */
-        if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) {
-            gen_opts_usage(stdout);
-            return 1;
-        } else if (strcmp(a, "--lcm") == 0) {
-            o->live = 1;
-            o->url = v != NULL && strncmp(v, "--", 2) != 0 ? v : NULL;
-            used = o->url != NULL;
-        } else if (strcmp(a, "--gap") == 0) {
-            o->plan.remount_gap = 1;
-            used = 0;
-        } else if (strcmp(a, "--lever") == 0) {
-            o->lever = 1;
-            used = 0;
-        } else if (strcmp(a, "--ideal") == 0) {
-            o->ideal = 1;
-            used = 0;
-        } else if (strcmp(a, "--quiet") == 0) {
-            o->quiet = 1;
-            used = 0;
-        } else if (v == NULL) {
-            snprintf(err, n, "unknown option or missing value: %s", a);
-            return -1;
-        } else if (strcmp(a, "--log") == 0) {
-            o->log_path = v;
-        } else if (strcmp(a, "--truth") == 0) {
-            o->truth_path = v;
-        } else if (strcmp(a, "--write-truth") == 0) {
-            o->write_truth_path = v;
-        } else if (strcmp(a, "--grade") == 0) {
-            if (sch_text_grade(v, &o->grade) != 0) {
-                snprintf(err, n, "--grade: nav or mems, not '%s'", v);
-                return -1;
-            }
-        } else if (strcmp(a, "--profile") == 0) {
-            if (gen_profile_parse(v, &o->profile) != 0) {
-                snprintf(err, n, "--profile: unknown profile '%s'", v);
-                return -1;
-            }
-        } else if (strcmp(a, "--plan") == 0) {
-            if (strcmp(v, "three-cycles") == 0) {
-                o->plan.kind = GEN_PLAN_THREE_CYCLES;
-            } else if (strcmp(v, "multi-axis") == 0) {
-                o->plan.kind = GEN_PLAN_MULTI_AXIS;
-            } else if (strcmp(v, "custom") == 0) {
-                o->plan.kind = GEN_PLAN_CUSTOM;
-            } else {
-                snprintf(err, n, "--plan: three-cycles, multi-axis or custom, not '%s'", v);
-                return -1;
-            }
-        } else if (strcmp(a, "--table") == 0) {
-            if (strcmp(v, "one-axis") == 0) {
-                o->plan.table_axes = 1;
-            } else if (strcmp(v, "two-axis") == 0) {
-                o->plan.table_axes = 2;
-            } else {
-                snprintf(err, n, "--table: one-axis or two-axis, not '%s'", v);
-                return -1;
-            }
-        } else if (strcmp(a, "--cycles") == 0) {
-            o->plan.n_cycles = sc_sim_parse_cycles(v, o->plan.t_pause > 0.0 ? o->plan.t_pause : 20.0,
-                                                   o->plan.cyc, SC_SIM_MAX_CYCLES);
-            if (o->plan.n_cycles < 1) {
-                snprintf(err, n, "--cycles: A:R[:P[:W]],... with A = x|y|z, at most %d, not '%s'",
-                         SC_SIM_MAX_CYCLES, v);
-                return -1;
-            }
-            o->plan.kind = GEN_PLAN_CUSTOM;
-        } else if (strcmp(a, "--seed") == 0 || strcmp(a, "--units") == 0 ||
-                   strcmp(a, "--blocks") == 0 || strcmp(a, "--utime0") == 0) {
-            if (integer(v, &ll) != 0) {
-                snprintf(err, n, "%s: not an integer: '%s'", a, v);
-                return -1;
-            }
-            if (strcmp(a, "--seed") == 0) {
-                o->seed = (uint64_t)ll;
-            } else if (strcmp(a, "--units") == 0) {
-                o->units = (int)ll;
-            } else if (strcmp(a, "--blocks") == 0) {
-                o->plan.blocks = (int)ll;
-            } else {
-                o->utime0 = (int64_t)ll;
-                o->have_utime0 = 1;
-            }
-        } else if (sch_text_number(v, &d) != 0) {
-            snprintf(err, n, "unknown option, or %s: not a number: '%s'", a, v);
-            return -1;
-        } else if (strcmp(a, "--speed") == 0) {
-            o->speed = d;
-        } else if (strcmp(a, "--duration") == 0) {
-            o->plan.duration = d;
-        } else if (strcmp(a, "--rate") == 0) {
-            o->plan.rate_deg_s = d;
-        } else if (strcmp(a, "--t-initial") == 0) {
-            o->plan.t_initial = d;
-        } else if (strcmp(a, "--t-pause") == 0) {
-            o->plan.t_pause = d;
-        } else if (strcmp(a, "--t-rotate") == 0) {
-            o->plan.t_rotate = d;
-        } else if (strcmp(a, "--t-remount") == 0) {
-            o->plan.t_remount = d;
-        } else if (strcmp(a, "--t-reorient") == 0) {
-            o->plan.t_reorient = d;
-        } else if (strcmp(a, "--imu-rate") == 0) {
-            o->imu_rate_hz = d;
-        } else if (strcmp(a, "--drop") == 0) {
-            o->drop = d;
-        } else if (strcmp(a, "--tilt") == 0) {
-            o->tilt_deg = d;
-            o->have_tilt = 1;
-        } else if (strcmp(a, "--gyro-bi") == 0) {
-            o->gyro_bi_degh = d;
-        } else if (strcmp(a, "--acc-bi") == 0) {
-            o->acc_bi_mg = d;
-        } else {
-            snprintf(err, n, "unknown option: %s", a);
-            return -1;
-        }
-        i += used;
+    sch_opt_t t[GEN_N_OPTS];
+    const sch_opt_t *const tabs[] = {t, NULL};
+    int rc;
+    table(o, t);
+    rc = sch_opts_parse(tabs, argc, argv, NULL, 0, NULL, err, n);
+    if (rc == SCH_OPTS_HELP) {
+        gen_opts_usage(stdout);
+        return 1;
+    }
+    if (rc != SCH_OPTS_OK) {
+        return -1;
     }
     if (o->live == (o->log_path != NULL)) {
         snprintf(err, n, "give exactly one of --lcm [URL] and --log FILE");
-        return -1;
-    }
-    if (o->units < 1 || o->units > SC_SIM_MAX_UNITS) {
-        snprintf(err, n, "--units: 1 to %d", SC_SIM_MAX_UNITS);
-        return -1;
-    }
-    if (!(o->speed >= 0.0)) {
-        snprintf(err, n, "--speed: a real-time multiple >= 0");
-        return -1;
-    }
-    if (!(o->imu_rate_hz >= 10.0 && o->imu_rate_hz <= 10000.0)) {
-        snprintf(err, n, "--imu-rate: 10 to 10000 Hz");
-        return -1;
-    }
-    if (!(o->drop >= 0.0 && o->drop < 1.0)) {
-        snprintf(err, n, "--drop: a probability in [0, 1)");
-        return -1;
-    }
-    if (o->have_tilt && !(o->tilt_deg >= -30.0 && o->tilt_deg <= 30.0)) {
-        snprintf(err, n, "--tilt: -30 to 30 deg (the method needs a nearly horizontal axis)");
-        return -1;
-    }
-    if (!(o->gyro_bi_degh >= 0.0) || !(o->acc_bi_mg >= 0.0)) {
-        snprintf(err, n, "--gyro-bi, --acc-bi: sigmas >= 0");
         return -1;
     }
     return 0;
