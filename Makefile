@@ -56,7 +56,7 @@ TEST_BIN := $(patsubst tests/%.c,$(BUILD)/tests/%,$(TEST_SRC))
 BENCH_SRC := $(wildcard bench/bench_*.c)
 BENCH_BIN := $(patsubst bench/%.c,$(BUILD)/bench/%,$(BENCH_SRC))
 
-.PHONY: valgrind all lib tests test bench size demo target target-test target-check target-size target-bench install clean help prereqs report golden
+.PHONY: valgrind all lib tests test bench bench-baseline size demo target target-test target-check target-size target-bench install clean help prereqs report golden
 
 all: lib tests
 
@@ -96,10 +96,29 @@ test: prereqs
 	@$(MAKE) --no-print-directory tests $(EXTRA_TEST_BIN)
 	@bash scripts/run_tests.sh $(TEST_BIN) $(EXTRA_TEST_BIN)
 
+# make bench measures every number of bench/baseline.txt again (host
+# callgrind, Cortex-M4F under QEMU, target sizes and stack) into
+# $(BENCH_NOW), prints the tables of each step, then the gate
+# (scripts/bench_gate.sh): each value beside its baseline with the ratio, and
+# the goals of bench/goals.txt (docs/FIRMWARE.md); it fails if a goal is
+# missed. make bench-baseline measures the same way and rewrites
+# bench/baseline.txt (review the diff, commit it).
+BENCH_NOW = $(TARGET_BUILD)/bench/now.txt
+BENCH_MEASURE = $(MAKE) --no-print-directory SC_REAL=$(SC_REAL) $(BENCH_BIN) && \
+	mkdir -p $(dir $(BENCH_NOW)) && rm -f $(BENCH_NOW) && s=0 && \
+	{ SC_BENCH_KV=$(abspath $(BENCH_NOW)) bash scripts/bench.sh $(BUILD) || { s=1; f="$$f bench.sh"; }; } && \
+	{ SC_BENCH_KV=$(abspath $(BENCH_NOW)) $(MAKE) --no-print-directory target-bench || { s=1; f="$$f target-bench"; }; } && \
+	{ SC_BENCH_KV=$(abspath $(BENCH_NOW)) $(MAKE) --no-print-directory target-size || { s=1; f="$$f target-size"; }; }
+
 bench: prereqs
-	@$(MAKE) --no-print-directory SC_REAL=$(SC_REAL) $(BENCH_BIN)
-	@s=0; bash scripts/bench.sh $(BUILD) || s=1; \
-	$(MAKE) --no-print-directory target-bench || s=1; exit $$s
+	@f=""; $(BENCH_MEASURE) && \
+	{ bash scripts/bench_gate.sh bench/baseline.txt bench/goals.txt $(BENCH_NOW) || { s=1; f="$$f gate"; }; }; \
+	if [ $$s -eq 0 ]; then echo "make bench: PASSED"; else echo "make bench: FAILED:$$f"; fi; exit $$s
+
+bench-baseline: prereqs
+	@f=""; $(BENCH_MEASURE); \
+	[ $$s -eq 0 ] || echo "bench-baseline: note: a step reported a missed goal or a failure ($$f)"; \
+	bash scripts/bench_gate.sh --write bench/baseline.txt $(BENCH_NOW) && git diff --stat -- bench/baseline.txt
 
 # Accuracy table of one simulated experiment:
 #   make report GRADE=nav|mems MODE=noisy|ideal SEED=1 PROFILE=self-heating|chamber|single-exp|ramp|constant
@@ -161,7 +180,9 @@ help:
 	@echo "  make test         install prerequisites if missing, run every suite"
 	@echo "  make demo         generator -> LCM -> host_sim -> report and plot"
 	@echo "  make host         sc_gen, host_sim; also host-rtf host-accuracy host-golden host-lever"
-	@echo "  make bench        instruction counts (callgrind) side by side, with ratios; then target-bench"
+	@echo "  make bench        every measured number (host and M4 instructions, text, RAM, stack) against"
+	@echo "                   bench/baseline.txt with ratios; fails if a goal of bench/goals.txt is missed"
+	@echo "  make bench-baseline  measure the same and rewrite bench/baseline.txt"
 	@echo "  make size         text/data/bss of libselfcal.a; then target-size"
 	@echo "  make report       accuracy table of one simulated run (GRADE= MODE= SEED= PROFILE=)"
 	@echo "  make golden       rewrite tests/golden/ from the double build (change indicator)"

@@ -16,10 +16,14 @@
 # the ratio must be >= G, and the table says whether it is met. Baselines
 # are looked up among the kernels of the same binary.
 #
+# With SC_BENCH_KV=FILE, each kernel's count is also appended to FILE as
+# "x86.<build dir name>.<binary>.<kernel> N instr/call" (scripts/bench_lib.sh).
+#
 # Environment: BENCH_CALLS (calls per kernel, default 10).
 # Exit status: 0 all goals met, 1 a goal missed or a kernel failed,
 # 2 valgrind missing or bad usage.
 set -u
+. "$(dirname "$0")/bench_lib.sh"
 
 build=${1:-}
 calls=${BENCH_CALLS:-10}
@@ -77,6 +81,7 @@ for bin in "${bins[@]}"; do
             continue
         fi
         ir["$bname:$name"]=$((total / calls))
+        bench_kv "x86.$(basename "$build").$bname.$name" "$((total / calls))" instr/call
         rows+=("$bname"$'\t'"$name"$'\t'"$baseline"$'\t'"$goal"$'\t'"$desc")
     done <"$tmp/list"
 done

@@ -7,18 +7,20 @@
 #           (--list, then NAME CALLS with collection toggled around each call);
 #   target  TARGET_BUILD/bench_target_O2.elf and _Os.elf under QEMU
 #           -icount shift=0 (SysTick = one tick per 40 instructions).
-# Then the goals of the firmware issue (IMU sample <= 1,500 instructions,
-# filter cycle at n = 39 <= 60,000) and the CPU share at 100 Hz IMU + 10 Hz
+# Then the goals of bench/goals.txt for the M4 -O2 counts (IMU sample,
+# filter cycle at n = 39) and the CPU share at 100 Hz IMU + 10 Hz
 # filter on a 168 MHz Cortex-M4 for an assumed cycles-per-instruction.
 #
 # Usage: scripts/target_bench.sh TARGET_BUILD "QEMU COMMAND"
 # Environment: BENCH_CALLS (host calls per kernel, default 10),
 #   TARGET_BENCH_CALLS (target calls per kernel, default 50),
 #   CPI (cycles per instruction assumed for the share, default 1.5),
-#   CPU_HZ (default 168000000).
+#   CPU_HZ (default 168000000), SC_BENCH_KV (FILE: every count is appended
+#   as "m4.O2.<kernel>", "m4.Os.<kernel>", "x86.f32.<kernel>" N instr/call).
 # Exit status: 0 goals met, 1 a goal missed or a run failed, 2 bad usage or
 # valgrind/QEMU missing.
 set -u
+. "$(dirname "$0")/bench_lib.sh"
 T=${1:-}
 qemu=${2:-qemu-system-arm -M mps2-an386 -nographic -icount shift=0}
 calls=${BENCH_CALLS:-10}
@@ -56,7 +58,10 @@ for o in O2 Os; do
         continue
     fi
     while IFS=$'\t' read -r tag name n _; do
-        [ "$tag" = "BENCH" ] && tgt["$o:$name"]=$n
+        if [ "$tag" = "BENCH" ]; then
+            tgt["$o:$name"]=$n
+            bench_kv "m4.$o.$name" "$n" instr/call
+        fi
     done <"$tmp/q.$o"
 done
 
@@ -83,15 +88,14 @@ while IFS=$'\t' read -r name _ _ desc; do
     total=$(sed -n 's/^totals: *\([0-9][0-9]*\).*/\1/p' "$out" | tail -1)
     [ -z "$total" ] && total=$(sed -n 's/^summary: *\([0-9][0-9]*\).*/\1/p' "$out" | tail -1)
     hst["$name"]=$(( ${total:-0} / calls ))
+    bench_kv "x86.f32.$name" "${hst[$name]}" instr/call
 done <"$tmp/list"
 
 # ---- table --------------------------------------------------------------------
 goal_of() {
-    case $1 in
-        imu_sample) echo 1500 ;;
-        cycle_structured) echo 60000 ;;
-        *) echo - ;;
-    esac
+    local g
+    g=$(bench_goal "m4.O2.$1")
+    echo "${g:--}"
 }
 echo "Instructions per call: host x86-64 (callgrind, float32 build, mean of $calls) and"
 echo "Cortex-M4F under QEMU -icount shift=0 (SysTick, mean of $tcalls, +-$((80 / tcalls + 1)))"

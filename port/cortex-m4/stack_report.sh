@@ -16,11 +16,14 @@
 # including paths no input takes.
 #
 # Usage: stack_report.sh LIB_OBJ_DIR IMAGE.elf CROSS_PREFIX [LIMIT]
+# (LIMIT: bytes per public call; default: the stack.* goal of bench/goals.txt)
 set -euo pipefail
 dir=$1
 elf=$2
 cross=${3:-arm-none-eabi-}
-limit=${4:-1024}
+. scripts/bench_lib.sh
+limit=${4:-$(bench_goal stack.sc_step)}
+limit=${limit:-1024}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 

@@ -4,7 +4,13 @@
 # functions it pulls in, the RAM of one calibration instance, and the
 # worst-case stack of every public entry point (stack_report.sh).
 # Usage: target_size.sh TARGET_BUILD CROSS_PREFIX "CC CPPFLAGS ARCHFLAGS"
+# Goals: bench/goals.txt. With SC_BENCH_KV=FILE every number is also
+# appended to FILE as "key value unit" (scripts/bench_lib.sh).
 set -euo pipefail
+. scripts/bench_lib.sh
+text_goal=$(bench_goal text.O2)
+ram_goal=$(bench_goal ram.sc_calib_t)
+stack_goal=$(bench_goal stack.sc_step)
 T=$1
 cross=$2
 cc=$3
@@ -13,10 +19,13 @@ trap 'rm -rf "$tmp"' EXIT
 ldflags="-mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16 -nostartfiles --specs=nano.specs -T port/cortex-m4/mps2_an386.ld -Wl,--gc-sections"
 
 echo "Target library footprint (arm-none-eabi-gcc $("${cross}gcc" -dumpversion), Cortex-M4F, float32, -ffunction-sections)"
-printf '%-6s %8s %6s %6s   %s\n' "opt" "text" "data" "bss" "(libselfcal.a, sum over objects; goal: text <= 32768)"
+printf '%-6s %8s %6s %6s   %s\n' "opt" "text" "data" "bss" "(libselfcal.a, sum over objects; goal: text <= $text_goal)"
 for o in O2 Os; do
-    "${cross}size" -t "$T/$o/libselfcal.a" | awk -v o="$o" '/TOTALS/ {
-        printf "%-6s %8d %6d %6d   %s\n", "-" o, $1, $2, $3, ($1 <= 32768 ? "met" : "MISSED") }'
+    set -- $("${cross}size" -t "$T/$o/libselfcal.a" | awk '/TOTALS/ {print $1, $2, $3}')
+    printf '%-6s %8d %6d %6d   %s\n' "-$o" "$1" "$2" "$3" "$([ "$1" -le "$text_goal" ] && echo met || echo MISSED)"
+    bench_kv "text.$o" "$1" B
+    bench_kv "data.$o" "$2" B
+    bench_kv "bss.$o" "$3" B
 done
 echo "per object (-O2 / -Os text):"
 paste <("${cross}size" "$T/O2/libselfcal.a" | awk 'NR > 1 {print $6, $1}') \
@@ -49,6 +58,8 @@ for o in O2 Os; do
     # minus the probe's table of nsyms pointers
     printf 'linked -%s: the whole library with the libm/libc/libgcc code it pulls in: text %d, data %d, bss %d bytes\n' \
         "$o" $(($1 - $4 - 4 * nsyms)) $(($2 - $5)) $(($3 - $6))
+    bench_kv "linked.text.$o" $(($1 - $4 - 4 * nsyms)) B
+    bench_kv "linked.data.$o" $(($2 - $5)) B
 done
 libfns=$("${cross}nm" -u "$T/O2/libselfcal.a" | awk 'NF >= 2 {print $2}' | sort -u | grep -v '^sc_' | tr '\n' ' ')
 echo "  (outside the library it calls: $libfns)"
@@ -73,11 +84,20 @@ $cc -c "$tmp/sizes.c" -o "$tmp/sizes.o"
 echo "RAM (sizeof, bytes; the library itself has no data and no bss):"
 "${cross}nm" -S "$tmp/sizes.o" | while read -r _ sz _ name; do
     printf '  %-22s %6d\n' "${name#size_}" $((16#$sz))
+    bench_kv "ram.${name#size_}" $((16#$sz)) B
 done
 calib=$("${cross}nm" -S "$tmp/sizes.o" | awk '$4 == "size_sc_calib_t" {print $2}')
 calib=$((16#$calib))
-printf 'one calibration instance: sizeof(sc_calib_t) = %d bytes (goal <= 8192: %s); a checkpoint is %d bytes\n' \
-    "$calib" "$([ "$calib" -le 8192 ] && echo met || echo "MISSED by $((calib - 8192))")" $((calib + 20))
+printf 'one calibration instance: sizeof(sc_calib_t) = %d bytes (goal <= %d: %s); a checkpoint is %d bytes\n' \
+    "$calib" "$ram_goal" "$([ "$calib" -le "$ram_goal" ] && echo met || echo "MISSED by $((calib - ram_goal))")" \
+    $((calib + 20))
+bench_kv ram.checkpoint $((calib + 20)) B
 echo
 echo "Worst-case stack per public entry point, -O2 (make target-stack):"
-bash port/cortex-m4/stack_report.sh "$T/O2/lib" "$T/tt_main.elf" "$cross"
+bash port/cortex-m4/stack_report.sh "$T/O2/lib" "$T/tt_main.elf" "$cross" "$stack_goal" | tee "$tmp/stack"
+# the rows "entry frame all feasible path": stack.<entry> is the feasible worst case
+awk '$2 ~ /^[0-9]+$/ && $3 ~ /^[0-9]+$/ && $4 ~ /^[0-9]+$/ {print $1, $3, $4}' "$tmp/stack" |
+    while read -r e all feas; do
+        bench_kv "stack.$e" "$feas" B
+        bench_kv "stack_allpaths.$e" "$all" B
+    done
