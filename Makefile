@@ -79,7 +79,7 @@ $(BUILD)/tests/%: tests/%.c $(TEST_SUPPORT_OBJ) $(LIB_A) $(wildcard tests/suppor
 	$(CC) $(CPPFLAGS_LIB) -Itests/support -Itools/sim $(RELAXED) $(CFLAGS_COMMON) $< $(TEST_SUPPORT_OBJ) $(LIB_A) \
 	    $(LDFLAGS_COMMON) -lcmocka -lm -o $@
 
-$(BUILD)/bench/%: bench/%.c $(TEST_SUPPORT_OBJ) $(LIB_A) | $(BUILD)/bench
+$(BUILD)/bench/%: bench/%.c $(wildcard bench/*.h) $(TEST_SUPPORT_OBJ) $(LIB_A) | $(BUILD)/bench
 	$(CC) $(CPPFLAGS_LIB) -Itests/support -Itools/sim $(RELAXED) $(CFLAGS_COMMON) $< $(TEST_SUPPORT_OBJ) $(LIB_A) \
 	    $(LDFLAGS_COMMON) -lm -o $@
 

@@ -1,32 +1,19 @@
 /*
  * bench_calib.c - instruction counts of the calibration's per-call work
- * (bench protocol of bench_ud.c): one IMU sample in the middle of an
+ * (the bench protocol of bench_harness.h): one IMU sample in the middle of an
  * interval, the sample that closes an interval (end of interval, feedback,
  * next compensation), and one filter cycle (sc_step: rows, structured time
  * update, three Bierman updates) at the build's state count. The state is
  * a snapshot of a real run (the simulator's default plan, 200 s in, the
  * table turning), restored before every call and not counted.
  */
-#include <stdio.h>
-#include <stdlib.h>
-#include <string.h>
 #include "sc_calib.h"
 #include "sc_sim.h"
-
-#if defined(__has_include)
-#if __has_include(<valgrind/callgrind.h>)
-#include <valgrind/callgrind.h>
-#define HAVE_CALLGRIND 1
-#endif
-#endif
-#ifndef HAVE_CALLGRIND
-#define CALLGRIND_TOGGLE_COLLECT
-#endif
+#include "bench_harness.h"
 
 static sc_sim_t sim;
 static sc_calib_t cal, snap_mid, snap_close, snap_step;
 static sc_sim_imu_t s_mid, s_close;
-static volatile int sink;
 
 /* Runs the simulator to t = 200 s and keeps three snapshots. */
 static int setup(void)
@@ -79,45 +66,35 @@ static int setup(void)
     return -1;
 }
 
+static int k_imu_sample(void)
+{
+    return sc_push_imu(&cal, s_mid.utime, s_mid.seq, s_mid.dtheta, s_mid.dv, 0u);
+}
+
+static int k_imu_sample_close(void)
+{
+    return sc_push_imu(&cal, s_close.utime, s_close.seq, s_close.dtheta, s_close.dv, 0u);
+}
+
+static int k_filter_cycle(void)
+{
+    return sc_step(&cal);
+}
+
+static const bench_kernel_t kernels[] = {
+    {"imu_sample", "-", "-",
+     "sc_push_imu inside an interval (intake, compensation, strapdown, sums)", k_imu_sample,
+     BENCH_SNAPSHOT(snap_mid, cal)},
+    {"imu_sample_close", "-", "-",
+     "sc_push_imu closing an interval (+ float-float update, feedback, next compensation)",
+     k_imu_sample_close, BENCH_SNAPSHOT(snap_close, cal)},
+    {"filter_cycle", "-", "-", "sc_step (rows, structured time update, 3 Bierman updates)",
+     k_filter_cycle, BENCH_SNAPSHOT(snap_step, cal)},
+};
+
 int main(int argc, char **argv)
 {
-    long k, n;
-    if (argc == 2 && strcmp(argv[1], "--list") == 0) {
-        printf("imu_sample\t-\t-\tsc_push_imu inside an interval (intake, compensation, strapdown, sums; %d states, %s)\n",
-               SC_N_STATES, SC_REAL_NAME);
-        printf("imu_sample_close\t-\t-\tsc_push_imu closing an interval (+ float-float update, feedback, next compensation)\n");
-        printf("filter_cycle\t-\t-\tsc_step (rows, structured time update, 3 Bierman updates)\n");
-        return 0;
-    }
-    if (argc != 3) {
-        fprintf(stderr, "usage: %s --list | %s KERNEL CALLS\n", argv[0], argv[0]);
-        return 2;
-    }
-    n = atol(argv[2]);
-    if (setup() != 0) {
-        fprintf(stderr, "bench_calib: setup failed\n");
-        return 1;
-    }
-    for (k = 0; k < n; k++) {
-        if (strcmp(argv[1], "imu_sample") == 0) {
-            cal = snap_mid;
-            CALLGRIND_TOGGLE_COLLECT;
-            sink = sc_push_imu(&cal, s_mid.utime, s_mid.seq, s_mid.dtheta, s_mid.dv, 0u);
-            CALLGRIND_TOGGLE_COLLECT;
-        } else if (strcmp(argv[1], "imu_sample_close") == 0) {
-            cal = snap_close;
-            CALLGRIND_TOGGLE_COLLECT;
-            sink = sc_push_imu(&cal, s_close.utime, s_close.seq, s_close.dtheta, s_close.dv, 0u);
-            CALLGRIND_TOGGLE_COLLECT;
-        } else if (strcmp(argv[1], "filter_cycle") == 0) {
-            cal = snap_step;
-            CALLGRIND_TOGGLE_COLLECT;
-            sink = sc_step(&cal);
-            CALLGRIND_TOGGLE_COLLECT;
-        } else {
-            fprintf(stderr, "bench_calib: unknown kernel %s\n", argv[1]);
-            return 2;
-        }
-    }
-    return 0;
+    char suffix[64];
+    snprintf(suffix, sizeof suffix, "%d states, %s", SC_N_STATES, SC_REAL_NAME);
+    return bench_main(argc, argv, kernels, (int)(sizeof kernels / sizeof kernels[0]), suffix, setup);
 }

@@ -38,16 +38,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include "../tests/target/e2e_plan.h"
-#if defined(__has_include)
-#if __has_include(<valgrind/callgrind.h>)
-#include <valgrind/callgrind.h>
-#define HAVE_CALLGRIND 1
 #endif
-#endif
-#ifndef HAVE_CALLGRIND
-#define CALLGRIND_TOGGLE_COLLECT
-#endif
-#endif
+#include "bench_harness.h"
 
 #define N 39
 #define M 3
@@ -55,9 +47,7 @@
 #define NMEAS 3
 #define SNAP_AFTER_US 30000000 /* 30 s into the run: the first rotation */
 
-#if N > SC_UD_NMAX || M > SC_UD_MMAX || R > SC_UD_RMAX
-#error "bench_target needs SC_UD_NMAX >= 39, SC_UD_MMAX >= 3, SC_UD_RMAX >= 3"
-#endif
+#include "bench_ud_inputs.h"
 
 /* ---- records ------------------------------------------------------------ */
 
@@ -194,18 +184,30 @@ static int setup_calib(const char *dir)
 
 /* ---- U-D kernel inputs (same LCG on host and target) ---------------------- */
 
-static sc_ud_t ud0, ud;
-static sc_real_t x0[N], x[N];
-static sc_real_t phi[N * N], phi_top[M * N], G[N * R], Ga[M * R], q[R];
-static sc_real_t h[NMEAS][N], z[NMEAS], rvar[NMEAS];
-static sc_ud_dense_ws_t dws;
-static sc_ud_struct_ws_t sws;
-
 static uint32_t lcg = 2024u;
 static sc_real_t urand(void) /* uniform in [-0.5, 0.5) */
 {
     lcg = lcg * 1664525u + 1013904223u;
     return (sc_real_t)(lcg >> 8) * (SC_R(1.0) / SC_R(16777216.0)) - SC_R(0.5);
+}
+
+static sc_real_t draw(ud_input_t what)
+{
+    switch (what) {
+    case UD_IN_A:
+        return SC_R(0.002) * urand();
+    case UD_IN_B:
+    case UD_IN_GA:
+        return SC_R(0.02) * urand();
+    case UD_IN_Q:
+        return SC_R(1.0) + urand();
+    case UD_IN_Z:
+        return SC_R(0.1) * urand();
+    case UD_IN_X:
+        return SC_R(0.01) * urand();
+    default:
+        return urand();
+    }
 }
 
 static void setup_ud(void)
@@ -219,49 +221,10 @@ static void setup_ud(void)
         }
         ud0.d[j] = SC_R(1.0) + urand();
     }
-    for (i = 0; i < M; i++) {
-        for (j = 0; j < N; j++) {
-            phi_top[i * N + j] = (j == i ? SC_R(1.0) : SC_R(0.0))
-                                 + (j < M ? SC_R(0.002) : SC_R(0.02)) * urand();
-        }
-    }
-    for (i = 0; i < N; i++) {
-        for (j = 0; j < N; j++) {
-            phi[i * N + j] = i < M ? phi_top[i * N + j] : (i == j ? SC_R(1.0) : SC_R(0.0));
-        }
-    }
-    memset(G, 0, sizeof G);
-    for (i = 0; i < M; i++) {
-        for (j = 0; j < R; j++) {
-            Ga[i * R + j] = SC_R(0.02) * urand();
-            G[i * R + j] = Ga[i * R + j];
-        }
-    }
-    for (j = 0; j < R; j++) {
-        q[j] = SC_R(1.0) + urand();
-    }
-    for (i = 0; i < NMEAS; i++) {
-        for (j = 0; j < N; j++) {
-            h[i][j] = urand();
-        }
-        z[i] = SC_R(0.1) * urand();
-        rvar[i] = SC_R(0.5);
-    }
-    for (j = 0; j < N; j++) {
-        x0[j] = SC_R(0.01) * urand();
-    }
+    bench_ud_fill_inputs(draw);
 }
 
 /* ---- kernels --------------------------------------------------------------- */
-
-static int three_bierman(void)
-{
-    int i, st = 0;
-    for (i = 0; i < NMEAS; i++) {
-        st |= sc_ud_bierman_update(&ud, x, h[i], z[i], rvar[i], 0, NULL, NULL);
-    }
-    return st;
-}
 
 static int k_imu_sample(void)
 {
@@ -289,78 +252,36 @@ static int k_filter_cycle(void)
     return st != SC_OK ? st : cal.cnt.cycles == before + 1u ? SC_OK : -100;
 }
 
-static int k_thornton(void)
-{
-    return sc_ud_thornton(&ud, phi, R, G, q, &dws);
-}
-
-static int k_structured(void)
-{
-    return sc_ud_time_update_structured(&ud, M, phi_top, R, Ga, q, &sws);
-}
-
-static int k_bierman(void)
-{
-    return sc_ud_bierman_update(&ud, x, h[0], z[0], rvar[0], 0, NULL, NULL);
-}
-
-static int k_cycle_dense(void)
-{
-    return k_thornton() | three_bierman();
-}
-
-static int k_cycle_structured(void)
-{
-    return k_structured() | three_bierman();
-}
-
 static void restore_ud(void)
 {
     ud = ud0;
     memcpy(x, x0, sizeof x);
 }
-static void restore_mid(void)
-{
-    cal = snap_mid;
-}
-static void restore_close(void)
-{
-    cal = snap_close;
-}
-static void restore_step(void)
-{
-    cal = snap_step;
-}
-static void restore_temp(void)
-{
-    cal = snap_temp;
-}
 
-typedef struct {
-    const char *name, *baseline, *goal, *desc;
-    int (*fn)(void);
-    void (*restore)(void);
-} kernel_t;
-
-static const kernel_t kernels[] = {
-    {"imu_sample", "-", "-", "sc_push_imu, running, mid-interval (n=41)", k_imu_sample, restore_mid},
-    {"imu_close", "-", "-", "sc_push_imu closing an interval (n=41)", k_imu_close, restore_close},
-    {"temperature", "-", "-", "sc_push_temperature, 6 channels", k_temperature, restore_temp},
+static const bench_kernel_t kernels[] = {
+    {"imu_sample", "-", "-", "sc_push_imu, running, mid-interval (n=41)",
+     k_imu_sample, BENCH_SNAPSHOT(snap_mid, cal)},
+    {"imu_close", "-", "-", "sc_push_imu closing an interval (n=41)",
+     k_imu_close, BENCH_SNAPSHOT(snap_close, cal)},
+    {"temperature", "-", "-", "sc_push_temperature, 6 channels",
+     k_temperature, BENCH_SNAPSHOT(snap_temp, cal)},
     {"filter_cycle", "-", "-", "sc_step: rows + structured TU + 3 Bierman (n=41)", k_filter_cycle,
-     restore_step},
-    {"thornton_dense", "-", "-", "sc_ud_thornton, dense Phi (n=39 r=3)", k_thornton, restore_ud},
+     BENCH_SNAPSHOT(snap_step, cal)},
+    {"thornton_dense", "-", "-", "sc_ud_thornton, dense Phi (n=39 r=3)",
+     k_thornton, BENCH_RESTORE(restore_ud)},
     {"structured", "thornton_dense", "-", "sc_ud_time_update_structured (n=39 m=3 r=3)",
-     k_structured, restore_ud},
-    {"bierman", "-", "-", "one sc_ud_bierman_update (n=39)", k_bierman, restore_ud},
-    {"cycle_dense", "-", "-", "dense Thornton + 3 Bierman (n=39)", k_cycle_dense, restore_ud},
-    {"cycle_structured", "cycle_dense", "-", "structured + 3 Bierman (n=39)", k_cycle_structured,
-     restore_ud},
+     k_structured, BENCH_RESTORE(restore_ud)},
+    {"bierman", "-", "-", "one sc_ud_bierman_update (n=39)", k_bierman, BENCH_RESTORE(restore_ud)},
+    {"cycle_dense", "-", "-", "dense Thornton + 3 Bierman (n=39)",
+     k_cycle_dense, BENCH_RESTORE(restore_ud)},
+    {"cycle_structured", "cycle_dense", "-", "structured + 3 Bierman (n=39)",
+     k_cycle_structured, BENCH_RESTORE(restore_ud)},
 };
 #define NKERNELS ((int)(sizeof kernels / sizeof kernels[0]))
 
+#if BENCH_TARGET
 static volatile int sink;
 
-#if BENCH_TARGET
 static uint32_t ticks_since(uint32_t a)
 {
     return (a - sc_m4_systick_now()) & 0xFFFFFFu;
@@ -408,7 +329,7 @@ int main(void)
         uint32_t a, t1, t0;
         long k;
         int st;
-        kernels[i].restore();
+        bench_restore(&kernels[i]);
         st = kernels[i].fn();
         if (st != 0) {
             sc_m4_printf("bench_target: kernel %s failed (%d)\n", kernels[i].name, st);
@@ -416,13 +337,13 @@ int main(void)
         }
         a = sc_m4_systick_now();
         for (k = 0; k < calls; k++) {
-            kernels[i].restore();
+            bench_restore(&kernels[i]);
             sink += kernels[i].fn();
         }
         t1 = ticks_since(a);
         a = sc_m4_systick_now();
         for (k = 0; k < calls; k++) {
-            kernels[i].restore();
+            bench_restore(&kernels[i]);
             sink += 0;
         }
         t0 = ticks_since(a);
@@ -434,43 +355,14 @@ int main(void)
     return 0;
 }
 #else
+static int setup(void)
+{
+    setup_ud();
+    return setup_calib(NULL);
+}
+
 int main(int argc, char **argv)
 {
-    int i, k, calls;
-    if (argc == 2 && strcmp(argv[1], "--list") == 0) {
-        for (i = 0; i < NKERNELS; i++) {
-            printf("%s\t%s\t%s\t%s (%s)\n", kernels[i].name, kernels[i].baseline, kernels[i].goal,
-                   kernels[i].desc, SC_REAL_NAME);
-        }
-        return 0;
-    }
-    if (argc != 3 || (calls = atoi(argv[2])) < 1) {
-        fprintf(stderr, "usage: %s --list | %s KERNEL CALLS\n", argv[0], argv[0]);
-        return 2;
-    }
-    for (i = 0; i < NKERNELS && strcmp(argv[1], kernels[i].name) != 0; i++) {
-    }
-    if (i == NKERNELS) {
-        fprintf(stderr, "%s: unknown kernel '%s'\n", argv[0], argv[1]);
-        return 2;
-    }
-    setup_ud();
-    if (setup_calib(NULL) != 0) {
-        fprintf(stderr, "%s: setup failed\n", argv[0]);
-        return 1;
-    }
-    for (k = 0; k < calls; k++) {
-        int st;
-        kernels[i].restore();
-        CALLGRIND_TOGGLE_COLLECT;
-        st = kernels[i].fn();
-        CALLGRIND_TOGGLE_COLLECT;
-        if (st != 0) {
-            fprintf(stderr, "%s: kernel %s failed (%d)\n", argv[0], kernels[i].name, st);
-            return 1;
-        }
-        sink += st;
-    }
-    return 0;
+    return bench_main(argc, argv, kernels, NKERNELS, SC_REAL_NAME, setup);
 }
 #endif

@@ -88,7 +88,7 @@ $(T_TEST_ELF): $(T_TT_OBJ) $(T_PORT_OBJ) $(T)/O2/libselfcal.a port/cortex-m4/mps
 
 # the bench firmware, at both optimisation levels
 define T_BENCH_RULES
-$(T)/$(1)/bench_target.o: bench/bench_target.c tests/target/e2e_format.h \
+$(T)/$(1)/bench_target.o: bench/bench_target.c $$(wildcard bench/*.h) tests/target/e2e_format.h \
                           $$(wildcard lib/include/*.h) | $(T)/$(1)/lib
 	$$(T_CC) $$(T_CPPFLAGS) $$(T_APPFLAGS) -c $$< -o $$@
 $(T)/bench_target_$(1).elf: $(T)/$(1)/bench_target.o $$(T_PORT_OBJ) $(T)/$(1)/libselfcal.a \
@@ -126,7 +126,7 @@ $(T_HF)/support/%.o: tests/support/%.c $(wildcard tests/support/*.h) $(wildcard 
 $(T_HF)/gen_e2e: tests/target/gen_e2e.c $(wildcard tests/target/*.h) $(T_HF_OBJ)
 	$(HOST_CC) $(T_INC) -DSC_REAL_DOUBLE=0 $(TARGET_DEFS) -Itests/support -Itools/sim \
 	    -Itests/target $(RELAXED) $(T_HF_FLAGS) $< $(T_HF_OBJ) -lm -o $@
-$(T_HF)/bench_target: bench/bench_target.c $(wildcard tests/target/*.h) $(T_HF_OBJ)
+$(T_HF)/bench_target: bench/bench_target.c $(wildcard bench/*.h) $(wildcard tests/target/*.h) $(T_HF_OBJ)
 	$(HOST_CC) $(T_INC) -DSC_REAL_DOUBLE=0 $(TARGET_DEFS) -Itests/support -Itools/sim \
 	    -Itests/target $(RELAXED) $(T_HF_FLAGS) $< $(T_HF_OBJ) -lm -o $@
 
