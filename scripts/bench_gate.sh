@@ -93,7 +93,7 @@ END {
         b = (k in bval) ? bval[k] : "-"
         c = (k in cval) ? cval[k] : "-"
         ratio = "-"
-        if (b != "-" && c != "-") ratio = (b + 0 == 0) ? ((c + 0 == 0) ? "1.000" : "new") : sprintf("%.3f", c / b)
+        if (b != "-" && c != "-") ratio = (b + 0 == 0) ? ((c + 0 == 0) ? "1.0000" : "new") : sprintf("%.4f", c / b)
         if (b == "-") ratio = "new"
         v = ""
         g = goal_of(k)
@@ -110,7 +110,7 @@ END {
         }
         if (c == "-" && !g) v = "(not measured now)"
         printf "%-40s %12s %12s %7s  %-10s %s\n", k, b, c, ratio, unit[k], v
-        if (ratio != "-" && ratio != "1.000" && ratio != "new") changed++
+        if (b != "-" && c != "-" && b + 0 != c + 0) changed++
     }
     printf "\nbench gate: %d values, %d differ from the baseline (information only); %d goals: %d met, %d missed%s\n",
         nk, changed, ngoal, met, miss, missed
