@@ -14,7 +14,7 @@
  * experiment (tests/target/e2e_plan.h), 30 s in, table turning. Every call
  * starts from the same state (restored, not counted).
  *
- * Host: the bench protocol of bench_ud.c (scripts/bench.sh drives it):
+ * Host: the bench protocol of bench_harness.h (scripts/bench.sh drives it):
  *   bench_target --list | bench_target NAME K   (callgrind toggled around
  *   each call); the records come from the simulator in-process.
  * Target (bench_target_O2.elf / _Os.elf under QEMU -icount shift=0): the

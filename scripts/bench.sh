@@ -10,7 +10,7 @@
 #   bench_x --list      -> lines "name<TAB>baseline|-<TAB>goal|-<TAB>description"
 #   bench_x NAME CALLS  -> runs NAME CALLS times, toggling callgrind
 #                          collection on around each call only
-# (see bench/bench_ud.c). A new bench/bench_*.c that follows this protocol
+# (see bench/bench_harness.h). A new bench/bench_*.c that follows this protocol
 # adds its rows to the table without any change here. A kernel's ratio is
 # baseline instructions / kernel instructions ("x cheaper"); a goal G means
 # the ratio must be >= G, and the table says whether it is met. Baselines

@@ -2,6 +2,7 @@
  * (sch_opts.h). */
 #include <limits.h>
 #include <stdint.h>
+#include <stdlib.h>
 #include <string.h>
 #include "sch_text.h"
 #include "sch_opts.h"
@@ -220,4 +221,34 @@ void sch_opts_usage(FILE *f, const sch_opt_t *const *tabs, int col)
             fputc('\n', f);
         }
     }
+}
+
+int sch_opts_cli(const char *prog, const char *head, int col, const sch_opt_t *const *tabs,
+                 int argc, char **argv, char **pos, int max_pos, int *n_pos)
+{
+    char err[300];
+    const int rc = sch_opts_parse(tabs, argc, argv, pos, max_pos, n_pos, err, sizeof err);
+    if (rc == SCH_OPTS_HELP) {
+        if (head != NULL) {
+            puts(head);
+        }
+        sch_opts_usage(stdout, tabs, col);
+    } else if (rc != SCH_OPTS_OK) {
+        fprintf(stderr, "%s: %s (--help lists the options)\n", prog, err);
+    }
+    return rc;
+}
+
+void sch_opts_copy(sch_opt_t *t, size_t cap, const sch_opt_t *rows, size_t size)
+{
+    if (size > cap * sizeof t[0]) {
+        abort(); /* the table's array is too small for its rows */
+    }
+    memcpy(t, rows, size);
+}
+
+int sch_opts_grade(const char *v, void *dst, char *why, size_t n)
+{
+    snprintf(why, n, "nav or mems, not '%s'", v);
+    return sch_text_grade(v, (sc_grade_t *)dst);
 }

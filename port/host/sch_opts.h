@@ -69,6 +69,20 @@ int sch_opts_one(const sch_opt_t *const *tabs, int argc, char **argv, int *i, ch
 int sch_opts_parse(const sch_opt_t *const *tabs, int argc, char **argv, char **pos, int max_pos,
                    int *n_pos, char *err, size_t n);
 
+/* sch_opts_parse for a tool's main: on --help prints head (if not NULL),
+ * then the usage of the tables (column col) on stdout; on an error prints
+ * "prog: message (--help lists the options)" on stderr. Returns
+ * SCH_OPTS_OK, SCH_OPTS_HELP or SCH_OPTS_ERROR. */
+int sch_opts_cli(const char *prog, const char *head, int col, const sch_opt_t *const *tabs,
+                 int argc, char **argv, char **pos, int max_pos, int *n_pos);
+
+/* Copies the rows (size bytes, ending with SCH_OPT_END) into t[0..cap-1];
+ * aborts if they do not fit (a table grew past its array). */
+void sch_opts_copy(sch_opt_t *t, size_t cap, const sch_opt_t *rows, size_t size);
+
+/* A SCH_OPT_CALL callback: "nav" or "mems" into *(sc_grade_t *)dst. */
+int sch_opts_grade(const char *v, void *dst, char *why, size_t n);
+
 /* The usage lines of the tables, aligned at column `col`; numeric ranges are
  * shown as [min, max]. */
 void sch_opts_usage(FILE *f, const sch_opt_t *const *tabs, int col);

@@ -14,13 +14,6 @@ typedef struct {
 
 #define PATH_CHARS 4096.0
 
-static void usage(const sch_opt_t *const *tabs)
-{
-    puts("usage: covan [options]\n"
-         "Numbers in [min, max] are the ranges the options accept.");
-    sch_opts_usage(stdout, tabs, COVAN_USAGE_COL);
-}
-
 /* The time series: t, T[6], dT/dt[6], table rates, sigmas. */
 static int write_csv(const char *path, const covan_out_t *out)
 {
@@ -126,18 +119,14 @@ int main(int argc, char **argv)
         {SCH_OPT_END},
     };
     const sch_opt_t *const tabs[] = {plan, own, NULL};
-    char err[300];
     int rc;
     covan_opts_default(&o);
     covan_opt_rows(&o, plan);
-    rc = sch_opts_parse(tabs, argc, argv, NULL, 0, NULL, err, sizeof err);
-    if (rc == SCH_OPTS_HELP) {
-        usage(tabs);
-        return 0;
-    }
+    rc = sch_opts_cli("covan", "usage: covan [options]\n"
+                      "Numbers in [min, max] are the ranges the options accept.",
+                      COVAN_USAGE_COL, tabs, argc, argv, NULL, 0, NULL);
     if (rc != SCH_OPTS_OK) {
-        fprintf(stderr, "covan: %s (--help lists the options)\n", err);
-        return 2;
+        return rc == SCH_OPTS_HELP ? 0 : 2;
     }
     if (c.print_plan && covan_print_plan(stdout, &o) != 0) {
         /* the plan in a form an operator (and sc_gen's segment list) can follow */

@@ -4,7 +4,6 @@
 #include <string.h>
 #include <time.h>
 #include <math.h>
-#include "sch_text.h"
 #include "covan_core.h"
 
 void covan_opts_default(covan_opts_t *o)
@@ -211,12 +210,6 @@ int covan_read_sigmas(const char *path, double s[SC_N_PARAMS])
     return n > 0 ? 0 : -1;
 }
 
-static int grade_of(const char *v, void *dst, char *why, size_t n)
-{
-    snprintf(why, n, "nav or mems, not '%s'", v);
-    return sch_text_grade(v, (sc_grade_t *)dst);
-}
-
 static int profile_of(const char *v, void *dst, char *why, size_t n)
 {
     snprintf(why, n, "self-heating|chamber|constant|single-exp|ramp, not '%s'", v);
@@ -249,7 +242,7 @@ void covan_opt_rows(covan_opts_t *o, sch_opt_t t[COVAN_N_OPTS])
     static const int axes[] = {1, 2};
     const sch_opt_t rows[] = {
         {SCH_OPT("--grade", SCH_OPT_CALL, 0, 0, &o->grade, "nav|mems",
-                 "a priori sigmas and noise densities (nav)"), .fn = grade_of},
+                 "a priori sigmas and noise densities (nav)"), .fn = sch_opts_grade},
         {SCH_OPT("--profile", SCH_OPT_CALL, 0, 0, &o->profile, "P",
                  "self-heating|chamber|constant|single-exp|ramp"), .fn = profile_of},
         {SCH_OPT("--ramp-rate", SCH_OPT_REAL, -1, 1, &o->ramp_rate, "C/s",
@@ -295,10 +288,7 @@ void covan_opt_rows(covan_opts_t *o, sch_opt_t t[COVAN_N_OPTS])
                  "temperature sensor noise (default 0; constant profile 0.005)")},
         {SCH_OPT_END},
     };
-    if (sizeof rows > COVAN_N_OPTS * sizeof t[0]) {
-        abort(); /* COVAN_N_OPTS is too small for the table */
-    }
-    memcpy(t, rows, sizeof rows);
+    sch_opts_copy(t, COVAN_N_OPTS, rows, sizeof rows);
 }
 
 void covan_opts_usage(FILE *f)

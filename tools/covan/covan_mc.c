@@ -388,21 +388,16 @@ int main(int argc, char **argv)
         {SCH_OPT_END},
     };
     const sch_opt_t *const tabs[] = {plan, own, NULL};
-    char err[300];
     covan_opts_default(&o);
     o.every_s = 1e9;
     covan_opt_rows(&o, plan);
-    rc = sch_opts_parse(tabs, argc, argv, files, argc, &nfiles, err, sizeof err);
-    if (rc == SCH_OPTS_HELP) {
-        puts("usage: covan_mc [covan plan options] [--md] [--label TEXT] RUN.json ...\n"
-             "  RUN.json: host_sim --out files of runs of one plan and profile (sc_gen seeds);\n"
-             "  the plan options must describe the same plan (covan --help)");
-        sch_opts_usage(stdout, tabs, COVAN_USAGE_COL);
-        return 0;
-    }
+    rc = sch_opts_cli("covan_mc",
+                      "usage: covan_mc [covan plan options] [--md] [--label TEXT] RUN.json ...\n"
+                      "  RUN.json: host_sim --out files of runs of one plan and profile (sc_gen seeds);\n"
+                      "  the plan options must describe the same plan (covan --help)",
+                      COVAN_USAGE_COL, tabs, argc, argv, files, argc, &nfiles);
     if (rc != SCH_OPTS_OK) {
-        fprintf(stderr, "covan_mc: %s (--help lists the options)\n", err);
-        return 2;
+        return rc == SCH_OPTS_HELP ? 0 : 2;
     }
     if (nfiles < 2) {
         fprintf(stderr, "covan_mc: at least two run files needed\n");

@@ -9,17 +9,14 @@
 
 #define PATH_CHARS 4096.0
 
-static void usage(const sch_opt_t *const *tabs)
-{
-    puts("usage: covan_opt [options]\n"
-         "Searches the shortest plan whose final sigmas meet a target, with the\n"
-         "covariance run (covan) as the objective; prints it against the paper's plan.\n"
-         "Plan and profile options are as for covan (the reference plan is the one they\n"
-         "give, the paper's three-cycles plan by default; --t-initial, --t-remount,\n"
-         "--t-reorient, --rate, --grade, --profile / --temp-csv are kept in the search).\n"
-         "Numbers in [min, max] are the ranges the options accept.");
-    sch_opts_usage(stdout, tabs, COVAN_USAGE_COL);
-}
+static const char usage[] =
+    "usage: covan_opt [options]\n"
+    "Searches the shortest plan whose final sigmas meet a target, with the\n"
+    "covariance run (covan) as the objective; prints it against the paper's plan.\n"
+    "Plan and profile options are as for covan (the reference plan is the one they\n"
+    "give, the paper's three-cycles plan by default; --t-initial, --t-remount,\n"
+    "--t-reorient, --rate, --grade, --profile / --temp-csv are kept in the search).\n"
+    "Numbers in [min, max] are the ranges the options accept.";
 
 static int order_of(const char *v, void *dst, char *why, size_t n)
 {
@@ -154,18 +151,12 @@ int main(int argc, char **argv)
         {SCH_OPT_END},
     };
     const sch_opt_t *const tabs[] = {own, plan, NULL};
-    char err[300];
     covan_opts_default(&o);
     covan_search_default(&s);
     covan_opt_rows(&o, plan);
-    rc = sch_opts_parse(tabs, argc, argv, NULL, 0, NULL, err, sizeof err);
-    if (rc == SCH_OPTS_HELP) {
-        usage(tabs);
-        return 0;
-    }
+    rc = sch_opts_cli("covan_opt", usage, COVAN_USAGE_COL, tabs, argc, argv, NULL, 0, NULL);
     if (rc != SCH_OPTS_OK) {
-        fprintf(stderr, "covan_opt: %s (--help lists the options)\n", err);
-        return 2;
+        return rc == SCH_OPTS_HELP ? 0 : 2;
     }
     if (s.only_order != NULL && (int)strlen(s.only_order) > s.max_len) {
         s.max_len = (int)strlen(s.only_order); /* --order longer than --max-len */

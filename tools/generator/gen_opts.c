@@ -1,7 +1,6 @@
 /* gen_opts.c - command line of the generator (gen_opts.h). */
 #include <stdlib.h>
 #include <string.h>
-#include "sch_text.h"
 #include "sch_opts.h"
 #include "gen_opts.h"
 #include "gen_truth.h"
@@ -19,12 +18,6 @@ void gen_opts_default(gen_opts_t *o)
     o->profile = GEN_PROFILE_SELF_HEATING;
     gen_plan_default(&o->plan);
     o->imu_rate_hz = 100.0;
-}
-
-static int grade_of(const char *v, void *dst, char *why, size_t n)
-{
-    snprintf(why, n, "nav or mems, not '%s'", v);
-    return sch_text_grade(v, (sc_grade_t *)dst);
 }
 
 static int profile_of(const char *v, void *dst, char *why, size_t n)
@@ -79,7 +72,7 @@ static void table(gen_opts_t *o, sch_opt_t t[GEN_N_OPTS])
         {SCH_OPT("--speed", SCH_OPT_REAL, 0, 1e6, &o->speed, "X",
          "live: X times real time (default 60; 0: as fast as possible)")},
         {SCH_OPT("--grade", SCH_OPT_CALL, 0, 0, &o->grade, "nav|mems",
-         "truth drawn from this grade's a priori sigmas (default nav)"), .fn = grade_of},
+         "truth drawn from this grade's a priori sigmas (default nav)"), .fn = sch_opts_grade},
         {SCH_OPT("--seed", SCH_OPT_I64, 0, 9.2e18, &o->seed, "N", "random seed (default 1)")},
         {SCH_OPT("--units", SCH_OPT_INT, 1, SC_SIM_MAX_UNITS, &o->units, "N",
          "units on the table, unit_id 1..N (default 1)")},
@@ -135,10 +128,7 @@ static void table(gen_opts_t *o, sch_opt_t t[GEN_N_OPTS])
         {SCH_OPT("--quiet", SCH_OPT_SET, 0, 0, &o->quiet, NULL, "no summary on stderr")},
         {SCH_OPT_END},
     };
-    if (sizeof rows > GEN_N_OPTS * sizeof t[0]) {
-        abort(); /* GEN_N_OPTS is too small for the table */
-    }
-    memcpy(t, rows, sizeof rows);
+    sch_opts_copy(t, GEN_N_OPTS, rows, sizeof rows);
 }
 
 void gen_opts_usage(FILE *f)
