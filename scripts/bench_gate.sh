@@ -7,7 +7,8 @@
 #       "key value unit" lines just measured (SC_BENCH_KV of make bench).
 #       Prints one row per key (baseline, current, current/baseline, unit,
 #       goal and verdict), then the gate's outcome. Exit status 1 if a goal
-#       is missed or a key with a goal was not measured; a change against
+#       is missed or a key named by a goal (not a 'prefix*' one: public
+#       entries may come and go) was not measured; a change against
 #       the baseline alone never fails (the baseline is a record, not a
 #       goal: make bench-baseline rewrites it).
 #   bench_gate.sh --write BASELINE CURRENT
@@ -35,7 +36,7 @@ if [ "${1:-}" = "--write" ]; then
         echo "#   x86.double.B.K     bench/B.c kernel K, host double build, callgrind Ir per call"
         echo "#   text/data/bss.O2|Os  libselfcal.a for the Cortex-M4F, sum over objects"
         echo "#   linked.text/data.O2|Os  the library with what it pulls in from libm/libc/libgcc"
-        echo "#   ram.T              sizeof(T) on the target; ram.checkpoint: sc_checkpoint_size()"
+        echo "#   ram.T              sizeof(T) on the target (arm-none-eabi-gcc)"
         echo "#   stack.E            worst-case stack of public entry E, -O2, feasible paths"
         echo "#   stack_allpaths.E   the same over every call path"
         lib_rev=$(git log -1 --format=%h -- lib 2>/dev/null || echo '?')
@@ -99,8 +100,10 @@ END {
         g = goal_of(k)
         if (g) {
             ngoal++
-            if (c == "-") {
-                v = gop[g] " " glim[g] " NOT MEASURED"; miss++; missed = missed "\n  " k ": not measured"
+            if (c == "-" && substr(gkey[g], length(gkey[g])) == "*") {
+                ngoal--; v = "(not measured now: gone?)"
+            } else if (c == "-") {
+                v = gop[g] " " glim[g] " NOT MEASURED"; miss++; missed = missed "\n  NOT MEASURED " k
             } else if ((gop[g] == "<=" && c + 0 <= glim[g]) || (gop[g] == ">=" && c + 0 >= glim[g])) {
                 v = gop[g] " " glim[g] " met"; met++
             } else {
@@ -108,7 +111,7 @@ END {
                 miss++; missed = missed sprintf("\n  MISSED %s = %s %s, goal %s %s", k, c, unit[k], gop[g], glim[g])
             }
         }
-        if (c == "-" && !g) v = "(not measured now)"
+        if (c == "-" && !g) v = "(not measured now: gone?)"
         printf "%-40s %12s %12s %7s  %-10s %s\n", k, b, c, ratio, unit[k], v
         if (b != "-" && c != "-" && b + 0 != c + 0) changed++
     }

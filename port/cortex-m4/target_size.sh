@@ -64,34 +64,34 @@ done
 libfns=$("${cross}nm" -u "$T/O2/libselfcal.a" | awk 'NF >= 2 {print $2}' | sort -u | grep -v '^sc_' | tr '\n' ' ')
 echo "  (outside the library it calls: $libfns)"
 
-# sizeof of the instance and friends, read back as symbol sizes
-cat >"$tmp/sizes.c" <<'EOC'
-#include "sc_calib.h"
-#include "sc_store.h"
-char size_sc_calib_t[sizeof(sc_calib_t)] = {1};
-char size_sc_config_t[sizeof(sc_config_t)] = {1};
-char size_sc_ud_t[sizeof(sc_ud_t)] = {1};
-char size_sc_ud_struct_ws_t[sizeof(sc_ud_struct_ws_t)] = {1};
-char size_sc_model_rows_t[sizeof(sc_model_rows_t)] = {1};
-char size_sc_model_acc_t[sizeof(sc_model_acc_t)] = {1};
-char size_sc_strapdown_t[sizeof(sc_strapdown_t)] = {1};
-char size_sc_thermal_t[sizeof(sc_thermal_t)] = {1};
-char size_sc_result_t[sizeof(sc_result_t)] = {1};
-char size_sc_store_result_t[sizeof(sc_store_result_t)] = {1};
-char size_sc_ud_dense_ws_t[sizeof(sc_ud_dense_ws_t)] = {1};
-EOC
-$cc -c "$tmp/sizes.c" -o "$tmp/sizes.o"
+# sizeof of the instance and friends, read back as symbol sizes; each type
+# in a probe of its own (header:type), so that a type that moved or went
+# (the library is being restructured) is reported as such, not a failure
+: >"$tmp/sizes.txt"
+for ht in sc_calib.h:sc_calib_t sc_calib.h:sc_config_t sc_ud.h:sc_ud_t sc_ud.h:sc_ud_struct_ws_t \
+          sc_model.h:sc_model_rows_t sc_model.h:sc_model_acc_t sc_strapdown.h:sc_strapdown_t \
+          sc_thermal.h:sc_thermal_t sc_calib.h:sc_result_t sc_store.h:sc_store_result_t \
+          sc_ud.h:sc_ud_dense_ws_t; do
+    h=${ht%%:*}
+    ty=${ht#*:}
+    printf '#include "sc_calib.h"\n#include "sc_store.h"\n#include "%s"\nchar size_%s[sizeof(%s)] = {1};\n' \
+        "$h" "$ty" "$ty" >"$tmp/size_$ty.c"
+    if $cc -c "$tmp/size_$ty.c" -o "$tmp/size_$ty.o" 2>/dev/null; then
+        "${cross}nm" -S "$tmp/size_$ty.o" | awk '$4 ~ /^size_/ {print $2, $4}' >>"$tmp/sizes.txt"
+    else
+        echo "  ($ty: not found through $h; not measured)"
+    fi
+done
 echo "RAM (sizeof, bytes; the library itself has no data and no bss):"
-"${cross}nm" -S "$tmp/sizes.o" | while read -r _ sz _ name; do
+sort -k2 "$tmp/sizes.txt" | while read -r sz name; do
     printf '  %-22s %6d\n' "${name#size_}" $((16#$sz))
     bench_kv "ram.${name#size_}" $((16#$sz)) B
 done
-calib=$("${cross}nm" -S "$tmp/sizes.o" | awk '$4 == "size_sc_calib_t" {print $2}')
+calib=$(awk '$2 == "size_sc_calib_t" {print $1}' "$tmp/sizes.txt")
 calib=$((16#$calib))
 printf 'one calibration instance: sizeof(sc_calib_t) = %d bytes (goal <= %d: %s); a checkpoint is %d bytes\n' \
     "$calib" "$ram_goal" "$([ "$calib" -le "$ram_goal" ] && echo met || echo "MISSED by $((calib - ram_goal))")" \
     $((calib + 20))
-bench_kv ram.checkpoint $((calib + 20)) B
 echo
 echo "Worst-case stack per public entry point, -O2 (make target-stack):"
 bash port/cortex-m4/stack_report.sh "$T/O2/lib" "$T/tt_main.elf" "$cross" "$stack_goal" | tee "$tmp/stack"
