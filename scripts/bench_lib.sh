@@ -8,7 +8,9 @@
 #   bench_goal KEY            the limit of KEY in bench/goals.txt (a goal key
 #                             ending in '*' covers every key it starts), or
 #                             nothing if KEY has no goal
-# Environment: SC_BENCH_KV, SC_BENCH_GOALS (default bench/goals.txt).
+# Environment: SC_BENCH_KV, SC_BENCH_GOALS (default: bench/goals.txt of this
+# checkout, wherever the caller runs).
+SC_BENCH_GOALS=${SC_BENCH_GOALS:-$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/bench/goals.txt}
 
 bench_kv() {
     if [ -n "${SC_BENCH_KV:-}" ]; then
@@ -26,5 +28,5 @@ bench_goal() {
                 print $3
                 exit
             }
-        }' "${SC_BENCH_GOALS:-bench/goals.txt}"
+        }' "$SC_BENCH_GOALS"
 }

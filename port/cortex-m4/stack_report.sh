@@ -21,7 +21,7 @@ set -euo pipefail
 dir=$1
 elf=$2
 cross=${3:-arm-none-eabi-}
-. scripts/bench_lib.sh
+. "$(dirname "$0")/../../scripts/bench_lib.sh"
 limit=${4:-$(bench_goal stack.sc_step)}
 limit=${limit:-1024}
 tmp=$(mktemp -d)

@@ -7,7 +7,7 @@
 # Goals: bench/goals.txt. With SC_BENCH_KV=FILE every number is also
 # appended to FILE as "key value unit" (scripts/bench_lib.sh).
 set -euo pipefail
-. scripts/bench_lib.sh
+. "$(dirname "$0")/../../scripts/bench_lib.sh"
 text_goal=$(bench_goal text.O2)
 ram_goal=$(bench_goal ram.sc_calib_t)
 stack_goal=$(bench_goal stack.sc_step)
