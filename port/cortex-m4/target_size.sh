@@ -22,7 +22,8 @@ echo "Target library footprint (arm-none-eabi-gcc $("${cross}gcc" -dumpversion),
 printf '%-6s %8s %6s %6s   %s\n' "opt" "text" "data" "bss" "(libselfcal.a, sum over objects; goal: text <= $text_goal)"
 for o in O2 Os; do
     set -- $("${cross}size" -t "$T/$o/libselfcal.a" | awk '/TOTALS/ {print $1, $2, $3}')
-    printf '%-6s %8d %6d %6d   %s\n' "-$o" "$1" "$2" "$3" "$([ "$1" -le "$text_goal" ] && echo met || echo MISSED)"
+    g=$(bench_goal "text.$o")
+    printf '%-6s %8d %6d %6d   %s\n' "-$o" "$1" "$2" "$3" "$([ "$1" -le "${g:-$text_goal}" ] && echo met || echo MISSED)"
     bench_kv "text.$o" "$1" B
     bench_kv "data.$o" "$2" B
     bench_kv "bss.$o" "$3" B
