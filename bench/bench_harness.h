@@ -5,7 +5,8 @@
  *   bench_x --list       one line per kernel, tab-separated:
  *                        name, baseline kernel or "-", goal or "-", description
  *                        (goal G: the kernel must be >= G times cheaper than
- *                        its baseline)
+ *                        its baseline; the goals live in bench/goals.txt as
+ *                        speedup.<binary>.<kernel>, so the benches say "-")
  *   bench_x NAME K       runs kernel NAME K times; callgrind collection is
  *                        toggled on around each call only (the setup and the
  *                        restoring of the inputs between calls are not

@@ -156,7 +156,7 @@ static int k_cycle_conventional(void)
 static const bench_kernel_t kernels[] = {
     {"thornton_dense", "-", "-", "sc_ud_thornton, dense Phi (n x n), G n x r",
      k_thornton, BENCH_RESTORE(restore)},
-    {"structured", "thornton_dense", "50", "sc_ud_time_update_structured, Phi=[[A,B],[0,I]]",
+    {"structured", "thornton_dense", "-", "sc_ud_time_update_structured, Phi=[[A,B],[0,I]]",
      k_structured, BENCH_RESTORE(restore)},
     {"bierman", "thornton_dense", "-", "one sc_ud_bierman_update (with state)",
      k_bierman, BENCH_RESTORE(restore)},
@@ -167,7 +167,7 @@ static const bench_kernel_t kernels[] = {
     {"conventional_dense", "thornton_dense", "-", "naive Phi P Phi'+GQG' + one P - K h P update",
      k_conventional, BENCH_RESTORE(restore)},
     {"cycle_dense", "-", "-", "dense Thornton + 3 Bierman", k_cycle_dense, BENCH_RESTORE(restore)},
-    {"cycle_structured", "cycle_dense", "15", "structured + 3 Bierman",
+    {"cycle_structured", "cycle_dense", "-", "structured + 3 Bierman",
      k_cycle_structured, BENCH_RESTORE(restore)},
     {"cycle_conventional", "cycle_dense", "-", "naive propagate + 3 conventional updates",
      k_cycle_conventional, BENCH_RESTORE(restore)},

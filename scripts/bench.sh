@@ -13,11 +13,14 @@
 # (see bench/bench_harness.h). A new bench/bench_*.c that follows this protocol
 # adds its rows to the table without any change here. A kernel's ratio is
 # baseline instructions / kernel instructions ("x cheaper"); a goal G means
-# the ratio must be >= G, and the table says whether it is met. Baselines
-# are looked up among the kernels of the same binary.
+# the ratio must be >= G, and the table says whether it is met; the goals
+# live in bench/goals.txt as speedup.<binary>.<kernel> (a goal in the
+# --list line is still honoured where goals.txt has none). Baselines are
+# looked up among the kernels of the same binary.
 #
 # With SC_BENCH_KV=FILE, each kernel's count is also appended to FILE as
-# "x86.<build dir name>.<binary>.<kernel> N instr/call" (scripts/bench_lib.sh).
+# "x86.<build dir name>.<binary>.<kernel> N instr/call", and each ratio as
+# "speedup.<binary>.<kernel> R x" (scripts/bench_lib.sh).
 #
 # Environment: BENCH_CALLS (calls per kernel, default 10).
 # Exit status: 0 all goals met, 1 a goal missed or a kernel failed,
@@ -98,6 +101,9 @@ for row in "${rows[@]}"; do
         b=${ir["$bname:$baseline"]:-}
         if [ -n "$b" ]; then
             ratio=$(awk -v b="$b" -v n="$n" 'BEGIN { printf "%.1fx", b / n }')
+            bench_kv "speedup.$bname.$name" "$(awk -v b="$b" -v n="$n" 'BEGIN { printf "%.2f", b / n }')" x
+            g=$(bench_goal "speedup.$bname.$name")
+            [ -n "$g" ] && goal=$g
             if [ "$goal" != "-" ]; then
                 if awk -v b="$b" -v n="$n" -v g="$goal" 'BEGIN { exit !(b / n >= g) }'; then
                     verdict=">=${goal}x met"

@@ -39,6 +39,7 @@ if [ "${1:-}" = "--write" ]; then
         echo "#   ram.T              sizeof(T) on the target (arm-none-eabi-gcc)"
         echo "#   stack.E            worst-case stack of public entry E, -O2, feasible paths"
         echo "#   stack_allpaths.E   the same over every call path"
+        echo "#   speedup.B.K        bench/B.c: K's baseline kernel's count over K's (times cheaper)"
         lib_rev=$(git log -1 --format=%h -- lib 2>/dev/null || echo '?')
         git diff --quiet HEAD -- lib 2>/dev/null || lib_rev="$lib_rev + uncommitted changes"
         echo "# Measured on lib/ as of $lib_rev (tree $(git describe --always --dirty 2>/dev/null || echo '?')) with" \
@@ -117,8 +118,8 @@ END {
     }
     printf "\nbench gate: %d values, %d differ from the baseline (information only); %d goals: %d met, %d missed%s\n",
         nk, changed, ngoal, met, miss, missed
-    if (miss) printf "bench gate: FAILED - %d goal(s) of docs/FIRMWARE.md missed (bench/goals.txt)\n", miss
-    else printf "bench gate: PASSED - every goal of docs/FIRMWARE.md met (bench/goals.txt)\n"
+    if (miss) printf "bench gate: FAILED - %d goal(s) of bench/goals.txt (docs/FIRMWARE.md) missed\n", miss
+    else printf "bench gate: PASSED - every goal of bench/goals.txt (docs/FIRMWARE.md) met\n"
     exit miss ? 1 : 0
 }
 ' "$cur"
