@@ -67,7 +67,7 @@ PUBLIC_HEADERS := lib/include/sc_calib.h lib/include/sc_config.h lib/include/sc_
 BENCH_SRC := $(wildcard bench/bench_*.c)
 BENCH_BIN := $(patsubst bench/%.c,$(BUILD)/bench/%,$(BENCH_SRC))
 
-.PHONY: valgrind all lib tests test bench size demo demo-real target target-test target-check target-size target-bench install clean help prereqs report golden
+.PHONY: valgrind all lib tests test bench bench-baseline size demo demo-real target target-test target-check target-size target-bench install clean help prereqs report golden
 
 all: lib tests
 
@@ -93,7 +93,7 @@ $(BUILD)/tests/%: tests/%.c $(TEST_SUPPORT_OBJ) $(LIB_A) $(wildcard tests/suppor
 	$(CC) $(CPPFLAGS_LIB) -Itests/support -Itools/sim $(RELAXED) $(CFLAGS_COMMON) $< $(TEST_SUPPORT_OBJ) $(LIB_A) \
 	    $(LDFLAGS_COMMON) -lcmocka -lm -o $@
 
-$(BUILD)/bench/%: bench/%.c $(TEST_SUPPORT_OBJ) $(LIB_A) | $(BUILD)/bench
+$(BUILD)/bench/%: bench/%.c $(wildcard bench/*.h) $(TEST_SUPPORT_OBJ) $(LIB_A) | $(BUILD)/bench
 	$(CC) $(CPPFLAGS_LIB) -Itests/support -Itools/sim $(RELAXED) $(CFLAGS_COMMON) $< $(TEST_SUPPORT_OBJ) $(LIB_A) \
 	    $(LDFLAGS_COMMON) -lm -o $@
 
@@ -119,10 +119,29 @@ test: prereqs
 	@$(MAKE) --no-print-directory tests $(EXTRA_TEST_BIN)
 	@bash scripts/run_tests.sh $(TEST_BIN) $(BUILD)/tests/test_public_api $(EXTRA_TEST_BIN)
 
+# make bench measures every number of bench/baseline.txt again (host
+# callgrind, Cortex-M4F under QEMU, target sizes and stack) into
+# $(BENCH_NOW), prints the tables of each step, then the gate
+# (scripts/bench_gate.sh): each value beside its baseline with the ratio, and
+# the goals of bench/goals.txt (docs/FIRMWARE.md); it fails if a goal is
+# missed. make bench-baseline measures the same way and rewrites
+# bench/baseline.txt (review the diff, commit it).
+BENCH_NOW = $(TARGET_BUILD)/bench/now.txt
+BENCH_MEASURE = $(MAKE) --no-print-directory SC_REAL=$(SC_REAL) $(BENCH_BIN) && \
+	mkdir -p $(dir $(BENCH_NOW)) && rm -f $(BENCH_NOW) && s=0 && \
+	{ SC_BENCH_KV=$(abspath $(BENCH_NOW)) bash scripts/bench.sh $(BUILD) || { s=1; f="$$f bench.sh"; }; } && \
+	{ SC_BENCH_KV=$(abspath $(BENCH_NOW)) $(MAKE) --no-print-directory target-bench || { s=1; f="$$f target-bench"; }; } && \
+	{ SC_BENCH_KV=$(abspath $(BENCH_NOW)) $(MAKE) --no-print-directory target-size || { s=1; f="$$f target-size"; }; }
+
 bench: prereqs
-	@$(MAKE) --no-print-directory SC_REAL=$(SC_REAL) $(BENCH_BIN)
-	@s=0; bash scripts/bench.sh $(BUILD) || s=1; \
-	$(MAKE) --no-print-directory target-bench || s=1; exit $$s
+	@f=""; $(BENCH_MEASURE) && \
+	{ bash scripts/bench_gate.sh bench/baseline.txt bench/goals.txt $(BENCH_NOW) || { s=1; f="$$f gate"; }; }; \
+	if [ $$s -eq 0 ]; then echo "make bench: PASSED"; else echo "make bench: FAILED:$$f"; fi; exit $$s
+
+bench-baseline: prereqs
+	@f=""; $(BENCH_MEASURE); \
+	[ $$s -eq 0 ] || echo "bench-baseline: note: a step reported a missed goal or a failure ($$f)"; \
+	bash scripts/bench_gate.sh --write bench/baseline.txt $(BENCH_NOW) && git diff --stat -- bench/baseline.txt
 
 # Accuracy table of one simulated experiment:
 #   make report GRADE=nav|mems MODE=noisy|ideal SEED=1 PROFILE=self-heating|chamber|single-exp|ramp|constant
@@ -186,7 +205,9 @@ help:
 	@echo "  make demo         generator -> LCM -> host_sim -> report and plot"
 	@echo "  make demo-real    a real recording (tests/fixtures/imucal-ferraris) -> sc_import -> host_sim"
 	@echo "  make host         sc_gen, host_sim, sc_import; also host-rtf host-accuracy host-golden host-lever"
-	@echo "  make bench        instruction counts (callgrind) side by side, with ratios; then target-bench"
+	@echo "  make bench        every measured number (host and M4 instructions, text, RAM, stack) against"
+	@echo "                   bench/baseline.txt with ratios; fails if a goal of bench/goals.txt is missed"
+	@echo "  make bench-baseline  measure the same and rewrite bench/baseline.txt"
 	@echo "  make size         text/data/bss of libselfcal.a; then target-size"
 	@echo "  make report       accuracy table of one simulated run (GRADE= MODE= SEED= PROFILE=)"
 	@echo "  make golden       rewrite tests/golden/ from the double build (change indicator)"
