@@ -10,6 +10,7 @@
 #include "sc_crc.h"
 #include "sch_transport.h"
 #include "sch_channels.h"
+#include "sch_time.h"
 
 #define ERASE_BYTES 4096u
 #define PROG_BYTES 8u
@@ -545,7 +546,7 @@ static int64_t stream_utime(const hs_units_t *t, double *covered_s, int *any)
     for (i = 0; i < t->n; i++) {
         const hs_unit_t *u = &t->unit[i];
         if (u->imu_msgs > 0) {
-            const double d = 1e-6 * (double)(u->last_utime - u->first_utime);
+            const double d = sch_time_seconds(u->last_utime, u->first_utime);
             m = !*any || u->last_utime > m ? u->last_utime : m;
             *covered_s = d > *covered_s ? d : *covered_s;
             *any = 1;
@@ -620,14 +621,12 @@ void hs_ckpt_after_message(hs_ckpt_t *k, const hs_units_t *units, const hs_intak
         return;
     }
     if (!k->have_next) {
-        k->next_utime = now + every;
+        k->next_utime = sch_time_add(now, every);
         k->have_next = 1;
         return;
     }
     if (now >= k->next_utime) {
-        while (k->next_utime <= now) {
-            k->next_utime += every;
-        }
+        k->next_utime = sch_time_next_after(k->next_utime, now, every);
         (void)hs_ckpt_save(k, units, in);
     }
 }

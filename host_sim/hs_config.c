@@ -6,10 +6,13 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include "sch_text.h"
 #include "hs_config.h"
 
 #define MAX_LINE 1024
+/* a configuration is a few dozen lines: anything larger is not one */
+#define MAX_FILE_BYTES (1L << 20)
 #define MAX_WORDS 4
 #define WHY 512
 
@@ -304,6 +307,7 @@ int hs_config_load(const char *path, sc_grade_t grade, int grade_given, hs_confi
     sc_calib_t *scratch;
     char buf[MAX_LINE + 1], why[WHY];
     int line = 0, first_key = 1, rc = 0;
+    long total = 0;
     memset(c, 0, sizeof *c);
     if (sc_config_default(&c->cfg, grade) != SC_OK) {
         snprintf(err, n, "%s: bad base grade", path);
@@ -314,19 +318,61 @@ int hs_config_load(const char *path, sc_grade_t grade, int grade_given, hs_confi
         snprintf(err, n, "--config: cannot open '%s': %s", path, strerror(errno));
         return -1;
     }
+    {
+        struct stat st;
+        if (fstat(fileno(f), &st) != 0 || !S_ISREG(st.st_mode)) {
+            snprintf(err, n, "--config: '%s' is not a regular file%s", path,
+                     S_ISDIR(st.st_mode) ? " (a directory)" : "");
+            fclose(f);
+            return -1;
+        }
+        if (st.st_size > MAX_FILE_BYTES) {
+            snprintf(err, n, "--config: '%s' is larger than %ld bytes", path, MAX_FILE_BYTES);
+            fclose(f);
+            return -1;
+        }
+    }
     scratch = malloc(sizeof *scratch);
     if (scratch == NULL) {
         fclose(f);
         snprintf(err, n, "%s: out of memory", path);
         return -1;
     }
-    while (rc == 0 && fgets(buf, sizeof buf, f) != NULL) {
+    for (;;) {
         char *w[MAX_WORDS];
-        const size_t len = strlen(buf);
-        int nw;
+        size_t len = 0;
+        int nw, ch = 0, nul = -1;
         sc_status_t st;
+        /* one line, read byte by byte: a NUL byte is an error at its line,
+         * never the silent end of the line; bounded by MAX_FILE_BYTES */
+        while (len < MAX_LINE && (ch = getc(f)) != EOF) {
+            if (ch == 0 && nul < 0) {
+                nul = (int)len;
+            }
+            buf[len++] = (char)ch;
+            if (ch == '\n') {
+                break;
+            }
+        }
+        buf[len] = 0;
+        total += (long)len;
+        if (len == 0) {
+            break;
+        }
+        if (total > MAX_FILE_BYTES) {
+            snprintf(err, n, "%s:%d: the file grew past %ld bytes", path, line + 1,
+                     MAX_FILE_BYTES);
+            rc = -1;
+            break;
+        }
         line++;
-        if (len == MAX_LINE && buf[len - 1] != '\n' && !feof(f)) {
+        if (nul >= 0) {
+            snprintf(err, n, "%s:%d: a NUL byte at column %d: not a text line", path, line,
+                     nul + 1);
+            rc = -1;
+            break;
+        }
+        if (len == MAX_LINE && buf[len - 1] != '\n' && (ch = getc(f)) != EOF) {
             snprintf(err, n, "%s:%d: line longer than %d characters", path, line, MAX_LINE - 1);
             rc = -1;
             break;

@@ -1,6 +1,7 @@
 /* hs_json.c - the result JSON (hs_json.h). */
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 #include "sch_text.h"
 #include "hs_json.h"
 
@@ -18,16 +19,25 @@ static void num(FILE *f, double v, int digits)
 
 void hs_json_str(FILE *f, const char *s)
 {
+    /* RFC 8259 with valid UTF-8 only: a byte that does not start a
+     * well-formed character is written as U+FFFD */
+    const unsigned char *p = (const unsigned char *)s;
+    size_t n = strlen(s);
     fputc('"', f);
-    for (; *s != 0; s++) {
-        const unsigned char c = (unsigned char)*s;
+    while (n > 0) {
+        const unsigned char c = *p;
+        const int len = sch_utf8_char(p, n);
         if (c == '"' || c == '\\') {
             fprintf(f, "\\%c", c);
-        } else if (c < 0x20) {
+        } else if (c < 0x20 || c == 0x7F) {
             fprintf(f, "\\u%04x", c);
+        } else if (len == 0) {
+            fputs("\\ufffd", f);
         } else {
-            fputc(c, f);
+            fwrite(p, 1, (size_t)len, f);
         }
+        p += len > 0 ? len : 1;
+        n -= len > 0 ? (size_t)len : 1;
     }
     fputc('"', f);
 }
@@ -93,10 +103,32 @@ static void unit(FILE *f, const hs_units_t *t, const hs_unit_t *u, const sc_resu
             "     \"intake\": {\"imu_messages\": %ld, \"seq_lost\": %ld, \"imu_rejected\": %ld, "
             "\"temperature_messages\": %ld, \"temperature_lost\": %ld, "
             "\"config_messages\": %ld, \"config_changes\": %ld, \"truth_messages\": %ld, "
-            "\"truth_unmatched\": %d, \"before_config\": %ld, \"after_end\": %ld}}",
+            "\"truth_unmatched\": %d, \"before_config\": %ld, \"after_end\": %ld, "
+            "\"time_jumps\": %ld, \"time_rebases\": %ld}}",
             u->imu_msgs, u->seq_lost, u->imu_rejected, u->temp_msgs, u->temp_lost,
             u->config_msgs, u->config_changes, u->truth_msgs, u->truth_unmatched,
-            u->before_config, u->after_end);
+            u->before_config, u->after_end, u->time_jumps, u->time_rebases);
+}
+
+/* The rest of "input": damage of the log, refused configurations per
+ * unit_id, time stamps dropped (issue 13). */
+static void damage(FILE *f, const hs_units_t *t, const sch_transport_stats_t *ts)
+{
+    int i;
+    fprintf(f, "\"log_damaged\": %s, \"log_skipped_events\": %ld, \"log_damage\": [",
+            ts->resyncs > 0 || ts->truncated ? "true" : "false", ts->resyncs);
+    for (i = 0; i < ts->n_damage; i++) {
+        fprintf(f, "%s{\"offset\": %lld, \"bytes\": %lld}", i > 0 ? ", " : "",
+                ts->damage[i].offset, ts->damage[i].bytes);
+    }
+    fprintf(f, "],\n    \"refused_config\": [");
+    for (i = 0; i < t->n_refused; i++) {
+        fprintf(f, "%s{\"unit_id\": %d, \"count\": %ld}", i > 0 ? ", " : "",
+                (int)t->refused[i].unit_id, t->refused[i].count);
+    }
+    fprintf(f, "], \"refused_config_other\": %ld, \"units_evicted\": %ld, "
+               "\"time_jumps\": %ld},\n",
+            t->refused_other, t->evicted, t->time_jumps);
 }
 
 static void input(FILE *f, const hs_units_t *t, const hs_intake_stats_t *in,
@@ -109,13 +141,14 @@ static void input(FILE *f, const hs_units_t *t, const hs_intake_stats_t *in,
             "\"too_many_units\": %ld, \"bad_config\": %ld, \"control_unknown\": %ld, "
             "\"turntable_lost\": %ld, \"log_events\": %ld, \"log_other_channels\": %ld, "
             "\"log_resyncs\": %ld, \"log_skipped_bytes\": %lld, \"log_truncated\": %d, "
-            "\"end\": %d},\n",
+            "\"end\": %d, ",
             in->messages, hs_intake_malformed(in), in->reason[-SCH_WIRE_TRUNCATED],
             in->reason[-SCH_WIRE_FINGERPRINT], in->reason[-SCH_WIRE_BAD_SIZE],
             in->reason[-SCH_WIRE_BAD_STRING], in->reason[-SCH_WIRE_TRAILING],
             in->other_channel, t->unknown_unit, t->too_many_units, t->bad_config,
             in->control_unknown, in->turntable_lost, ts->events, ts->other_channels,
             ts->resyncs, ts->skipped_bytes, ts->truncated, in->end_all);
+    damage(f, t, ts);
 }
 
 int hs_json_write(const char *path, const hs_units_t *units, const hs_intake_stats_t *in,

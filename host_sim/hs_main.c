@@ -18,6 +18,7 @@
 #include "hs_checkpoint.h"
 #include "sch_channels.h"
 #include "sch_transport.h"
+#include "sch_time.h"
 
 /* Messages LCM may queue for us (its default, 30, drops samples at IMU rates). */
 #define HS_QUEUE_CAPACITY 100000
@@ -72,7 +73,7 @@ static double stream_seconds(const hs_units_t *t)
     double s = 0.0;
     int i;
     for (i = 0; i < t->n; i++) {
-        const double d = 1e-6 * (double)(t->unit[i].last_utime - t->unit[i].first_utime);
+        const double d = sch_time_seconds(t->unit[i].last_utime, t->unit[i].first_utime);
         s = d > s ? d : s;
     }
     return s;
@@ -246,6 +247,21 @@ int main(int argc, char **argv)
         if (finish(&run, &o, units, &in) != 0) {
             rc = -1;
         }
+        if (!o.live) {
+            sch_transport_stats_t ts;
+            sch_stats(run.in, &ts);
+            if ((ts.resyncs > 0 || ts.truncated) && rc == 0) {
+                fprintf(stderr,
+                        "host_sim: the log is damaged: %ld regions, %lld bytes skipped, the "
+                        "first at byte offset %lld%s; %s\n",
+                        ts.resyncs, ts.skipped_bytes,
+                        ts.n_damage > 0 ? ts.damage[0].offset : -1LL,
+                        ts.truncated ? ", the last event truncated" : "",
+                        o.accept_damage ? "accepted (--accept-damage)"
+                                        : "exit status 3 (--accept-damage to accept it)");
+                rc = o.accept_damage ? 0 : 3;
+            }
+        }
         {
             const double wall = hs_wall_now() - wall0, sim = stream_seconds(units);
             fprintf(stderr, "host_sim: %ld messages, %.1f s of stream in %.2f s (%.0fx real time)\n",
@@ -261,5 +277,5 @@ int main(int argc, char **argv)
     }
     hs_units_free(units);
     free(units);
-    return rc == 0 ? 0 : 1;
+    return rc == 0 ? 0 : (rc == 3 ? 3 : 1);
 }

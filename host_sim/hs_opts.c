@@ -37,6 +37,8 @@ void hs_opts_usage(FILE *f)
           "  --checkpoint DIR   save the run (all units) to DIR/host_sim.ckpt, a two-slot\n"
           "                     record store, every --checkpoint-every S s of stream time\n"
           "                     (default 60); --checkpoint-no-sync: no fdatasync per write\n"
+          "  --accept-damage    exit 0 for a damaged log too (default: exit 3; the result\n"
+          "                     and the report say where the damage was)\n"
           "  --resume           with --checkpoint: start from its newest valid record (a\n"
           "                     log is skipped up to it); none or damaged: from scratch\n",
           f);
@@ -49,6 +51,30 @@ static const char *optional_value(int argc, char **argv, int *i)
         return argv[++*i];
     }
     return NULL;
+}
+
+/* A number option in [lo, hi]; 0, or -1 with the message. */
+static int ranged(const char *opt, const char *v, double lo, double hi, double *out, char *err,
+                  size_t n)
+{
+    double d;
+    if (sch_text_number(v, &d) != 0 || !(d >= lo && d <= hi)) {
+        snprintf(err, n, "%s: seconds from %g to %g, not '%s'", opt, lo, hi, v);
+        return -1;
+    }
+    *out = d;
+    return 0;
+}
+
+/* A name (path or URL) of 1 .. max bytes; 0, or -1 with the message. */
+static int name_ok(const char *opt, const char *v, size_t max, char *err, size_t n)
+{
+    const size_t len = v != NULL ? strlen(v) : 0;
+    if (v != NULL && (len == 0 || len > max)) {
+        snprintf(err, n, "%s: a name of 1 to %zu bytes (%zu given)", opt, max, len);
+        return -1;
+    }
+    return 0;
 }
 
 int hs_opts_parse(int argc, char **argv, hs_opts_t *o, char *err, size_t n)
@@ -76,11 +102,16 @@ int hs_opts_parse(int argc, char **argv, hs_opts_t *o, char *err, size_t n)
             o->resume = 1;
         } else if (strcmp(a, "--checkpoint-no-sync") == 0) {
             o->checkpoint_sync = 0;
+        } else if (strcmp(a, "--accept-damage") == 0) {
+            o->accept_damage = 1;
         } else if (v == NULL) {
             snprintf(err, n, "unknown option or missing value: %s", a);
             return -1;
         } else {
             i++;
+            if (name_ok(a, v, strcmp(a, "--grade") == 0 ? 16 : HS_PATH_MAX, err, n) != 0) {
+                return -1;
+            }
             if (strcmp(a, "--log") == 0) {
                 o->log_path = v;
             } else if (strcmp(a, "--out") == 0) {
@@ -94,8 +125,8 @@ int hs_opts_parse(int argc, char **argv, hs_opts_t *o, char *err, size_t n)
             } else if (strcmp(a, "--checkpoint") == 0) {
                 o->checkpoint_dir = v;
             } else if (strcmp(a, "--checkpoint-every") == 0) {
-                if (sch_text_number(v, &o->checkpoint_every_s) != 0 || !(o->checkpoint_every_s >= 0.01)) {
-                    snprintf(err, n, "--checkpoint-every: seconds >= 0.01");
+                if (ranged(a, v, HS_CKPT_EVERY_MIN_S, HS_CKPT_EVERY_MAX_S, &o->checkpoint_every_s,
+                           err, n) != 0) {
                     return -1;
                 }
             } else if (strcmp(a, "--grade") == 0) {
@@ -105,13 +136,11 @@ int hs_opts_parse(int argc, char **argv, hs_opts_t *o, char *err, size_t n)
                     return -1;
                 }
             } else if (strcmp(a, "--tick") == 0) {
-                if (sch_text_number(v, &o->tick_s) != 0 || !(o->tick_s >= 0.01)) {
-                    snprintf(err, n, "--tick: a period >= 0.01 s");
+                if (ranged(a, v, HS_TICK_MIN_S, HS_TICK_MAX_S, &o->tick_s, err, n) != 0) {
                     return -1;
                 }
             } else if (strcmp(a, "--timeout") == 0) {
-                if (sch_text_number(v, &o->timeout_s) != 0 || !(o->timeout_s >= 0.0)) {
-                    snprintf(err, n, "--timeout: seconds >= 0");
+                if (ranged(a, v, 0.0, HS_TIMEOUT_MAX_S, &o->timeout_s, err, n) != 0) {
                     return -1;
                 }
             } else {
@@ -119,6 +148,10 @@ int hs_opts_parse(int argc, char **argv, hs_opts_t *o, char *err, size_t n)
                 return -1;
             }
         }
+    }
+    if (name_ok("--lcm", o->url, HS_URL_MAX, err, n) != 0 ||
+        name_ok("--publish", o->publish_url, HS_URL_MAX, err, n) != 0) {
+        return -1;
     }
     if (o->live == (o->log_path != NULL)) {
         snprintf(err, n, "give exactly one of --lcm [URL] and --log FILE");

@@ -30,7 +30,17 @@ typedef struct {
     int grade_given;            /* --grade was given */
     const char *config_path;    /* --config FILE: the a priori model (hs_config.h) */
     hs_config_t config;         /* loaded by hs_opts_parse when config_path is set */
+    int accept_damage;          /* --accept-damage: exit 0 for a damaged log */
 } hs_opts_t;
+
+/* The range of every option (checked by hs_opts_parse; docs/HOST.md). */
+#define HS_TICK_MIN_S 0.01
+#define HS_TICK_MAX_S 86400.0
+#define HS_TIMEOUT_MAX_S 1e6
+#define HS_CKPT_EVERY_MIN_S 0.01
+#define HS_CKPT_EVERY_MAX_S 1e6
+#define HS_PATH_MAX 4095          /* bytes of a file or directory name (1 .. this) */
+#define HS_URL_MAX 400            /* bytes of an LCM URL (1 .. this) */
 
 void hs_opts_default(hs_opts_t *o);
 

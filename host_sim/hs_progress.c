@@ -4,6 +4,7 @@
 #include <time.h>
 #include <unistd.h>
 #include "hs_progress.h"
+#include "sch_time.h"
 
 #define PERIOD_S 0.25
 
@@ -36,7 +37,7 @@ void hs_progress_update(hs_progress_t *p, const hs_units_t *units, double share)
         if (hs_unit_result(u, &r) != SC_OK) {
             continue;
         }
-        t = fmax(t, 1e-6 * (double)(u->last_utime - u->first_utime));
+        t = fmax(t, sch_time_seconds(u->last_utime, u->first_utime));
         for (k = 0; k < r.n; k++) {
             const double s = (double)r.sigma[k] / (double)r.sigma0[k];
             if (s > worst_s) {

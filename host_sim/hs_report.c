@@ -80,12 +80,14 @@ static void unit_report(FILE *f, const hs_units_t *t, const hs_unit_t *u)
 {
     sc_result_t r;
     const sc_counters_t *c = &r.counters;
+    char name[HS_NAME_MAX];
+    (void)sch_utf8_copy(name, sizeof name, u->name); /* as restored from a checkpoint too */
     if (hs_unit_result(u, &r) != SC_OK) {
         fprintf(f, "unit %d: not calibrated (no valid imu_config_t heard)\n", (int)u->unit_id);
         return;
     }
     fprintf(f, "unit %d \"%s\": %s, %s grade a priori, %.1f s, t_ref %.2f C\n", (int)u->unit_id,
-            u->name, r.phase == SC_PHASE_RUNNING ? "calibrating" : "still waiting to align",
+            name, r.phase == SC_PHASE_RUNNING ? "calibrating" : "still waiting to align",
             sch_text_grade_name(t->grade), (double)r.duration_s,
             (double)r.t_ref_c);
     fprintf(f, "  samples %u (used %u), lost %u (seq gaps seen by host_sim: %ld), rejected %u, "
@@ -135,9 +137,28 @@ static void input_report(FILE *f, const hs_units_t *t, const hs_intake_stats_t *
             t->unknown_unit, HS_MAX_UNITS, t->too_many_units, t->bad_config,
             in->control_unknown, in->turntable_lost);
     if (ts->resyncs > 0 || ts->truncated) {
-        fprintf(f, "  log damage: %ld damaged event headers, %lld bytes skipped%s\n",
+        int i;
+        fprintf(f, "  LOG DAMAGE: %ld damaged regions (events skipped), %lld bytes skipped%s\n"
+                   "    at byte offset (length):",
                 ts->resyncs, ts->skipped_bytes,
                 ts->truncated ? ", the last event is truncated" : "");
+        for (i = 0; i < ts->n_damage; i++) {
+            fprintf(f, " %lld (%lld)", ts->damage[i].offset, ts->damage[i].bytes);
+        }
+        fprintf(f, "%s\n", ts->resyncs > ts->n_damage ? " ..." : "");
+    }
+    if (t->n_refused > 0) {
+        int i;
+        fprintf(f, "  refused imu_config_t by unit_id:");
+        for (i = 0; i < t->n_refused; i++) {
+            fprintf(f, " %d (%ld)", (int)t->refused[i].unit_id, t->refused[i].count);
+        }
+        fprintf(f, "%s\n", t->refused_other > 0 ? " and others" : "");
+    }
+    if (t->evicted > 0 || t->time_jumps > 0) {
+        fprintf(f, "  units evicted (configured, no data) %ld; samples dropped for an absurd "
+                   "utime %ld\n",
+                t->evicted, t->time_jumps);
     }
     fprintf(f, "  %s\n", in->end_all ? "ended by control_t \"end\""
                                      : "ended without control_t \"end\" (end of log, signal, timeout)");

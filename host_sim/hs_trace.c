@@ -1,5 +1,6 @@
 /* hs_trace.c - the CSV trace of estimates and sigmas (hs_trace.h). */
 #include "hs_trace.h"
+#include "sch_time.h"
 
 int hs_trace_open(hs_trace_t *tr, const char *path)
 {
@@ -25,7 +26,7 @@ void hs_trace_row(hs_trace_t *tr, const hs_unit_t *u, const sc_result_t *r, int6
         return;
     }
     fprintf(tr->f, "%d,%lld,%.3f,%s", (int)u->unit_id, (long long)utime,
-            1e-6 * (double)(utime - u->first_utime),
+            sch_time_seconds(utime, u->first_utime),
             r->phase == SC_PHASE_RUNNING ? "running" : "wait_static");
     for (i = 0; i < r->n; i++) {
         fprintf(tr->f, ",%.9g,%.9g", (double)r->value[i], (double)r->sigma[i]);

@@ -3,6 +3,8 @@
 #include <stdlib.h>
 #include <string.h>
 #include "hs_units.h"
+#include "sch_text.h"
+#include "sch_time.h"
 
 void hs_units_init(hs_units_t *t, sc_grade_t grade, int64_t tick_period_us, hs_tick_fn tick,
                    void *user)
@@ -62,20 +64,23 @@ static int finite_positive(double v)
     return isfinite(v) && v > 0.0;
 }
 
-static int start_calibration(hs_units_t *t, hs_unit_t *u, const hs_stream_cfg_t *s)
+/* A calibrator for this stream (malloc'ed), or NULL if the stream's
+ * description or the library refuses it. */
+static sc_calib_t *start_calibration(const hs_units_t *t, const hs_stream_cfg_t *s)
 {
     sc_config_t c;
+    sc_calib_t *cal;
     /* the library checks its configuration too; NaN and infinities are
      * refused here, before the conversion to sc_real_t */
     if (!finite_positive(s->sample_rate_hz) || !finite_positive(s->dtheta_lsb) ||
         !finite_positive(s->dv_lsb) || !finite_positive(s->temp_lsb) ||
         !isfinite(s->latitude) || !isfinite(s->gravity)) {
-        return -1;
+        return NULL;
     }
     if (t->apriori != NULL) {
         c = *t->apriori; /* host_sim --config: checked by sc_init when it was read */
     } else if (sc_config_default(&c, t->grade) != SC_OK) {
-        return -1;
+        return NULL;
     }
     /* the stream's own description (INTERFACES.md: never from flags) */
     c.sample_rate_hz = (sc_real_t)s->sample_rate_hz;
@@ -85,38 +90,85 @@ static int start_calibration(hs_units_t *t, hs_unit_t *u, const hs_stream_cfg_t 
     c.temp_lsb_c = (sc_real_t)s->temp_lsb;
     c.latitude_rad = (sc_real_t)s->latitude;
     c.gravity = (sc_real_t)s->gravity;
-    u->cal = malloc(sizeof *u->cal);
-    if (u->cal == NULL || sc_init(u->cal, &c) != SC_OK) {
-        free(u->cal);
-        u->cal = NULL;
-        return -1;
+    cal = malloc(sizeof *cal);
+    if (cal == NULL || sc_init(cal, &c) != SC_OK) {
+        free(cal);
+        return NULL;
     }
-    return 0;
+    return cal;
 }
 
+static void count_refused(hs_units_t *t, int32_t id)
+{
+    int i;
+    t->bad_config++;
+    for (i = 0; i < t->n_refused; i++) {
+        if (t->refused[i].unit_id == id) {
+            t->refused[i].count++;
+            return;
+        }
+    }
+    if (t->n_refused < HS_REFUSED_IDS) {
+        t->refused[t->n_refused].unit_id = id;
+        t->refused[t->n_refused].count = 1;
+        t->n_refused++;
+    } else {
+        t->refused_other++;
+    }
+}
+
+/* All slots are taken: frees the first configured unit that never had a
+ * sample (a config alone, as a foreign sender's, cannot hold a slot
+ * against a unit that streams). 0, or -1 if every unit has data. */
+static int evict_idle(hs_units_t *t)
+{
+    int i;
+    for (i = 0; i < t->n; i++) {
+        hs_unit_t *u = &t->unit[i];
+        if (u->imu_msgs == 0 && u->temp_msgs == 0 && !u->ended) {
+            free(u->cal);
+            memmove(u, u + 1, (size_t)(t->n - i - 1) * sizeof *u);
+            t->n--;
+            t->evicted++;
+            return 0;
+        }
+    }
+    return -1;
+}
+
+/* A slot is taken only by a configuration that was accepted: a refused
+ * one (NaN LSB, the library's refusal) is counted per unit_id and dropped. */
 void hs_units_config(hs_units_t *t, const selfcal_imu_config_t *m)
 {
-    hs_unit_t *u = unit_of(t, m->unit_id, 1);
+    hs_unit_t *u = unit_of(t, m->unit_id, 0);
     hs_stream_cfg_t s;
-    if (u == NULL) {
-        return;
-    }
-    u->config_msgs++;
+    sc_calib_t *cal;
     stream_of(m, &s);
-    if (u->configured) {
+    if (u != NULL && u->configured) {
+        u->config_msgs++;
         if (memcmp(&s, &u->stream, sizeof s) != 0) {
             u->config_changes++;
         }
         return;
     }
-    if (start_calibration(t, u, &s) != 0) {
-        t->bad_config++;
+    cal = start_calibration(t, &s);
+    if (cal == NULL) {
+        count_refused(t, m->unit_id);
         return;
     }
+    if (u == NULL && t->n >= HS_MAX_UNITS) {
+        (void)evict_idle(t);
+    }
+    u = u != NULL ? u : unit_of(t, m->unit_id, 1);
+    if (u == NULL) {
+        free(cal);
+        return;
+    }
+    u->config_msgs++;
+    u->cal = cal;
     u->configured = 1;
     u->stream = s;
-    strncpy(u->name, m->name != NULL ? m->name : "", HS_NAME_MAX - 1);
-    u->name[HS_NAME_MAX - 1] = 0;
+    (void)sch_utf8_copy(u->name, sizeof u->name, m->name != NULL ? m->name : "");
 }
 
 /* Counts the samples missing between two seq numbers. */
@@ -153,15 +205,50 @@ static hs_unit_t *data_unit(hs_units_t *t, int32_t id)
     return u;
 }
 
+/* 1 (2: on a new time base) if a sample stamped utime may go on to the library: within
+ * HS_UTIME_LIMIT and within HS_MAX_JUMP_US of the unit's last sample, or
+ * the HS_REBASE_RUN-th of consecutive samples agreeing on a new time base.
+ * A sample refused is a time anomaly, counted. */
+static int time_plausible(hs_units_t *t, hs_unit_t *u, int64_t utime, int64_t last, int have)
+{
+    int64_t d;
+    if (utime > HS_UTIME_LIMIT || utime < -HS_UTIME_LIMIT) {
+        u->time_jumps++;
+        t->time_jumps++;
+        return 0;
+    }
+    d = sch_time_diff(utime, last);
+    if (!have || (d <= HS_MAX_JUMP_US && d >= -HS_MAX_JUMP_US)) {
+        u->jump_run = 0;
+        return 1;
+    }
+    d = sch_time_diff(utime, u->jump_base);
+    u->jump_run = u->jump_run > 0 && d >= 0 && d <= HS_MAX_JUMP_US ? u->jump_run + 1 : 1;
+    u->jump_base = utime;
+    if (u->jump_run >= HS_REBASE_RUN) {
+        u->jump_run = 0;
+        u->time_rebases++;
+        return 2;
+    }
+    u->time_jumps++;
+    t->time_jumps++;
+    return 0;
+}
+
 void hs_units_imu(hs_units_t *t, const selfcal_imu_raw_t *m)
 {
     hs_unit_t *u = data_unit(t, m->unit_id);
-    if (u == NULL) {
+    const int plausible = u != NULL ? time_plausible(t, u, m->utime, u->last_utime,
+                                                     u->imu_msgs > 0)
+                                    : 0;
+    if (plausible == 0) {
         return;
     }
     if (u->imu_msgs == 0) {
         u->first_utime = m->utime;
-        u->next_tick = m->utime + t->tick_period_us;
+    }
+    if (u->imu_msgs == 0 || plausible == 2) {
+        u->next_tick = sch_time_add(m->utime, t->tick_period_us);
     }
     u->imu_msgs++;
     u->last_utime = m->utime;
@@ -174,10 +261,9 @@ void hs_units_imu(hs_units_t *t, const selfcal_imu_raw_t *m)
         (void)sc_step(u->cal);
     }
     if (m->utime >= u->next_tick) {
-        /* one tick per period of stream time, whatever the gaps */
-        while (u->next_tick <= m->utime) {
-            u->next_tick += t->tick_period_us;
-        }
+        /* one tick per period of stream time, whatever the gaps: the next
+         * tick computed, not stepped to (a jump cannot make this loop) */
+        u->next_tick = sch_time_next_after(u->next_tick, m->utime, t->tick_period_us);
         if (t->tick != NULL) {
             t->tick(t->tick_user, t, u, m->utime);
         }
@@ -190,6 +276,11 @@ void hs_units_temperature(hs_units_t *t, const selfcal_temperature_t *m)
     int16_t counts[6];
     int i;
     if (u == NULL) {
+        return;
+    }
+    if (m->utime > HS_UTIME_LIMIT || m->utime < -HS_UTIME_LIMIT) {
+        u->time_jumps++;
+        t->time_jumps++;
         return;
     }
     u->temp_msgs++;

@@ -19,6 +19,18 @@
 #define HS_MAX_UNITS 8
 #endif
 #define HS_NAME_MAX 128
+/* Refused imu_config_t are counted per unit_id for this many ids (the rest
+ * together, as "other"). */
+#define HS_REFUSED_IDS 16
+/* utime accepted from the wire: |utime| <= 2^62 (about 146,000 years), so
+ * that the difference of any two is an int64_t. */
+#define HS_UTIME_LIMIT ((int64_t)1 << 62)
+/* A sample more than this after or before the unit's last sample is an
+ * absurd time jump: counted, not given to the library ... */
+#define HS_MAX_JUMP_US ((int64_t)3600 * 1000000)
+/* ... unless this many consecutive samples agree on the new time base
+ * (the clock really stepped): then the stream goes on from there. */
+#define HS_REBASE_RUN 8
 
 typedef struct {
     double sample_rate_hz, dtheta_lsb, dv_lsb, temp_lsb, latitude, gravity;
@@ -49,7 +61,17 @@ typedef struct {
     int64_t first_utime, last_utime;
     int64_t next_tick;
     int ended;
+    /* absurd time stamps (HS_UTIME_LIMIT, HS_MAX_JUMP_US) */
+    long time_jumps;                /* samples dropped for their utime */
+    long time_rebases;              /* new time bases accepted */
+    int64_t jump_base;              /* utime of the last dropped sample */
+    int jump_run;                   /* consecutive dropped samples agreeing with it */
 } hs_unit_t;
+
+typedef struct {
+    int32_t unit_id;
+    long count;
+} hs_refused_t;
 
 struct hs_units;
 /* Called when a unit's stream time passes a multiple of the tick period
@@ -68,6 +90,14 @@ typedef struct hs_units {
     long too_many_units;            /* imu_config_t of units beyond HS_MAX_UNITS */
     long unknown_unit;              /* data or truth of a unit_id never configured (ignored) */
     long bad_config;                /* imu_config_t the library refused */
+    /* refused imu_config_t per unit_id: they never take a slot */
+    hs_refused_t refused[HS_REFUSED_IDS];
+    int n_refused;
+    long refused_other;             /* of ids beyond HS_REFUSED_IDS */
+    long evicted;                   /* configured units without any sample, evicted
+                                       to make room for another unit */
+    long time_jumps;                /* all units: samples and readings dropped for
+                                       their utime (see hs_unit_t) */
 } hs_units_t;
 
 void hs_units_init(hs_units_t *t, sc_grade_t grade, int64_t tick_period_us, hs_tick_fn tick,

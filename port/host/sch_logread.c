@@ -1,6 +1,10 @@
 /* sch_logread.c - defensive reader of LCM log files (sch_logread.h). */
-#include <stdlib.h>
+#include <errno.h>
+#include <fcntl.h>
 #include <string.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include "sch_logread.h"
 
 #define HEADER_BYTES 28
@@ -17,113 +21,121 @@ static int64_t be64(const uint8_t *p)
 
 int sch_logread_open(sch_logread_t *r, const char *path)
 {
+    struct stat st;
     memset(r, 0, sizeof *r);
-    r->f = fopen(path, "rb");
-    if (r->f == NULL) {
+    r->fd = open(path, O_RDONLY);
+    if (r->fd < 0) {
         return -1;
     }
-    if (fseek(r->f, 0, SEEK_END) == 0) {
-        r->size = ftell(r->f);
+    if (fstat(r->fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+        const int e = S_ISDIR(st.st_mode) ? EISDIR : EINVAL;
+        close(r->fd);
+        r->fd = -1;
+        errno = e;
+        return -1;
     }
-    rewind(r->f);
-    (void)setvbuf(r->f, NULL, _IOFBF, 1 << 16);
-    return 0;
-}
-
-static int grow(sch_logread_t *r, size_t need)
-{
-    if (need > r->cap) {
-        uint8_t *b = realloc(r->buf, need);
-        if (b == NULL) {
+    r->size = (long long)st.st_size;
+    if (r->size > 0) {
+        void *m = mmap(NULL, (size_t)r->size, PROT_READ, MAP_PRIVATE, r->fd, 0);
+        if (m == MAP_FAILED) {
+            const int e = errno;
+            close(r->fd);
+            r->fd = -1;
+            errno = e;
             return -1;
         }
-        r->buf = b;
-        r->cap = need;
+        r->map = m;
     }
     return 0;
 }
 
-/* Reads n bytes; 0 on success, -1 at the end of the file. */
-static int take(sch_logread_t *r, void *dst, size_t n)
+static int sync_at(const sch_logread_t *r, long long p)
 {
-    size_t got = fread(dst, 1, n, r->f);
-    r->pos += (long long)got;
-    return got == n ? 0 : -1;
+    return p + 4 <= r->size && be32(r->map + p) == SCH_LOG_SYNC;
 }
 
-/* The event header at `bad` is damaged: find the next sync word after it
- * and position the file at its start. 0, or -1 if there is none. */
-static int resync(sch_logread_t *r, long long bad)
+/* Offset of the first sync word after `from`, or the file size. */
+static long long next_sync(const sch_logread_t *r, long long from)
 {
-    uint32_t w = 0;
-    long long p = bad + 1;
-    int c, k = 0;
-    r->resyncs++;
-    if (fseek(r->f, (long)p, SEEK_SET) != 0) {
-        return -1;
-    }
-    while ((c = fgetc(r->f)) != EOF) {
-        w = (w << 8) | (uint32_t)c;
-        if (++k >= 4 && w == SCH_LOG_SYNC) {
-            const long long found = p + k - 4;
-            r->skipped_bytes += found - bad;
-            r->pos = found;
-            return fseek(r->f, (long)found, SEEK_SET) == 0 ? 0 : -1;
+    long long p = from + 1;
+    while (p + 4 <= r->size) {
+        const uint8_t *q = memchr(r->map + p, 0xED, (size_t)(r->size - 3 - p));
+        if (q == NULL) {
+            break;
         }
+        p = (long long)(q - r->map);
+        if (sync_at(r, p)) {
+            return p;
+        }
+        p++;
     }
-    r->skipped_bytes += p + k - bad;
-    r->pos = p + k;
-    return -1;
+    return r->size;
+}
+
+static void skipped(sch_logread_t *r, long long from, long long to)
+{
+    if (to <= from) {
+        return;
+    }
+    r->resyncs++;
+    r->skipped_bytes += to - from;
+    if (r->n_damage < SCH_LOG_DAMAGE_MAX) {
+        r->damage[r->n_damage].offset = from;
+        r->damage[r->n_damage].bytes = to - from;
+        r->n_damage++;
+    }
 }
 
 int sch_logread_next(sch_logread_t *r)
 {
-    uint8_t h[HEADER_BYTES];
-    if (r->f == NULL) {
-        return 0;
-    }
-    for (;;) {
+    while (r->pos < r->size) {
         const long long start = r->pos;
+        const uint8_t *h = r->map + start;
+        long long end, s;
         int32_t clen, dlen;
-        int plausible;
-        if (take(r, h, HEADER_BYTES) != 0) {
-            if (r->pos > start) { /* a last header cut short */
-                r->truncated = 1;
-                r->skipped_bytes += r->pos - start;
-            }
-            return 0;
+        if (r->size - start < HEADER_BYTES) {
+            s = next_sync(r, start);
+            skipped(r, start, s);
+            r->truncated = s >= r->size;
+            r->pos = s;
+            continue;
         }
         clen = (int32_t)be32(h + 20);
         dlen = (int32_t)be32(h + 24);
-        plausible = be32(h) == SCH_LOG_SYNC && clen > 0 && clen <= SCH_LOG_MAX_CHANNEL &&
-                    dlen >= 0 && dlen <= SCH_LOG_MAX_DATA;
-        if (plausible && r->size > 0 && (long long)clen + dlen > r->size - r->pos) {
-            /* the last event cut short by the end of the file */
-            r->truncated = 1;
-            r->skipped_bytes += r->size - start;
-            r->pos = r->size;
-            return 0;
-        }
-        if (!plausible) {
-            if (resync(r, start) != 0) {
-                return 0;
-            }
+        if (be32(h) != SCH_LOG_SYNC || clen <= 0 || clen > SCH_LOG_MAX_CHANNEL || dlen < 0 ||
+            dlen > SCH_LOG_MAX_DATA) {
+            s = next_sync(r, start);
+            skipped(r, start, s);
+            r->pos = s;
             continue;
         }
-        if (grow(r, (size_t)clen + 1 + (size_t)dlen + 1) != 0 ||
-            take(r, r->buf, (size_t)clen) != 0 ||
-            take(r, r->buf + clen + 1, (size_t)dlen) != 0) {
-            r->truncated = 1;
-            return 0;
+        end = start + HEADER_BYTES + clen + dlen;
+        if (end == r->size || (end < r->size && sync_at(r, end))) {
+            r->pos = end; /* the usual case: a plausible event, then the next one */
+        } else {
+            s = next_sync(r, start);
+            if (s < end || end > r->size) {
+                /* the lengths point past the next header (or the end of the
+                 * file): they are wrong, or the event is cut short */
+                skipped(r, start, s);
+                r->truncated = s >= r->size;
+                r->pos = s;
+                continue;
+            }
+            /* the event ends before the next sync word: garbage after it */
+            skipped(r, end, s);
+            r->pos = s;
         }
-        r->buf[clen] = 0;
+        memcpy(r->chan, h + HEADER_BYTES, (size_t)clen);
+        r->chan[clen] = 0;
         r->eventnum = be64(h + 4);
         r->timestamp = be64(h + 12);
-        r->channel = (const char *)r->buf;
-        r->data = r->buf + clen + 1;
+        r->channel = r->chan;
+        r->data = h + HEADER_BYTES + clen;
         r->datalen = dlen;
         return 1;
     }
+    return 0;
 }
 
 double sch_logread_progress(const sch_logread_t *r)
@@ -133,9 +145,12 @@ double sch_logread_progress(const sch_logread_t *r)
 
 void sch_logread_close(sch_logread_t *r)
 {
-    if (r->f != NULL) {
-        fclose(r->f);
+    if (r->map != NULL) {
+        munmap((void *)r->map, (size_t)r->size);
     }
-    free(r->buf);
+    if (r->fd > 0) {
+        close(r->fd);
+    }
     memset(r, 0, sizeof *r);
+    r->fd = -1;
 }

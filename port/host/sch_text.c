@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include "sch_text.h"
 
 int sch_text_number(const char *s, double *out)
@@ -82,6 +83,15 @@ char *sch_text_slurp(const char *path, size_t max_bytes, char *err, size_t n)
         snprintf(err, n, "%s: cannot open: %s", path, strerror(errno));
         return NULL;
     }
+    {
+        struct stat st;
+        if (fstat(fileno(f), &st) != 0 || !S_ISREG(st.st_mode)) {
+            snprintf(err, n, "%s: not a regular file%s", path,
+                     S_ISDIR(st.st_mode) ? " (a directory)" : "");
+            fclose(f);
+            return NULL;
+        }
+    }
     for (;;) {
         if (len == cap) {
             char *t;
@@ -103,8 +113,14 @@ char *sch_text_slurp(const char *path, size_t max_bytes, char *err, size_t n)
             break;
         }
         if (feof(f)) {
-            if (memchr(buf, 0, len) != NULL) {
-                snprintf(err, n, "%s: a NUL byte: not a text file", path);
+            const char *z = memchr(buf, 0, len);
+            if (z != NULL) {
+                const char *p;
+                int line = 1;
+                for (p = buf; p < z; p++) {
+                    line += *p == '\n';
+                }
+                snprintf(err, n, "%s:%d: a NUL byte: not a text file", path, line);
                 break;
             }
             buf[len] = 0;
@@ -115,4 +131,67 @@ char *sch_text_slurp(const char *path, size_t max_bytes, char *err, size_t n)
     free(buf);
     fclose(f);
     return NULL;
+}
+
+int sch_utf8_char(const unsigned char *s, size_t n)
+{
+    const unsigned c = s[0];
+    unsigned lo = 0x80, hi = 0xBF;
+    int len, i;
+    if (n == 0) {
+        return 0;
+    }
+    if (c < 0x80) {
+        return 1;
+    }
+    if (c >= 0xC2 && c <= 0xDF) {
+        len = 2;
+    } else if (c >= 0xE0 && c <= 0xEF) {
+        len = 3;
+        lo = c == 0xE0 ? 0xA0 : 0x80; /* no overlong form */
+        hi = c == 0xED ? 0x9F : 0xBF; /* no surrogate */
+    } else if (c >= 0xF0 && c <= 0xF4) {
+        len = 4;
+        lo = c == 0xF0 ? 0x90 : 0x80;
+        hi = c == 0xF4 ? 0x8F : 0xBF; /* at most U+10FFFF */
+    } else {
+        return 0;
+    }
+    if ((size_t)len > n || s[1] < lo || s[1] > hi) {
+        return 0;
+    }
+    for (i = 2; i < len; i++) {
+        if (s[i] < 0x80 || s[i] > 0xBF) {
+            return 0;
+        }
+    }
+    return len;
+}
+
+int sch_utf8_copy(char *dst, size_t cap, const char *src)
+{
+    static const char repl[] = "\xEF\xBF\xBD";
+    const unsigned char *s = (const unsigned char *)src;
+    size_t n = strlen(src), i = 0, o = 0;
+    int bad = 0;
+    while (i < n) {
+        int len = sch_utf8_char(s + i, n - i);
+        const char *from = (const char *)s + i;
+        size_t take = (size_t)len;
+        if (len == 0 || s[i] < 0x20 || s[i] == 0x7F) {
+            from = repl;
+            take = 3;
+            len = 1;
+            bad++;
+        }
+        if (o + take > cap - 1) {
+            bad++;
+            break;
+        }
+        memcpy(dst + o, from, take);
+        o += take;
+        i += (size_t)len;
+    }
+    dst[o] = 0;
+    return bad;
 }

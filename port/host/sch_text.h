@@ -32,4 +32,16 @@ int sch_text_words(char *s, char **w, int max);
  * if it cannot be read, is larger than max_bytes or holds a NUL byte. */
 char *sch_text_slurp(const char *path, size_t max_bytes, char *err, size_t n);
 
+/* Length (1..4) of the well-formed UTF-8 character (RFC 3629: no overlong
+ * forms, no surrogates, at most U+10FFFF) at s, of the n bytes left; 0 if
+ * the bytes there are not one. A C0 control or DEL counts as one byte. */
+int sch_utf8_char(const unsigned char *s, size_t n);
+
+/* Copies the NUL-terminated src into dst (cap bytes, cap >= 4) as valid
+ * UTF-8 without control characters: every byte that does not start a
+ * well-formed character, and every C0 control or DEL, becomes U+FFFD; a
+ * string too long is cut on a character boundary. Returns the number of
+ * replacements (a cut counts as one). */
+int sch_utf8_copy(char *dst, size_t cap, const char *src);
+
 #endif /* SCH_TEXT_H */

@@ -173,6 +173,8 @@ void sch_stats(const sch_transport_t *t, sch_transport_stats_t *out)
         out->resyncs = t->rlog.resyncs;
         out->skipped_bytes = t->rlog.skipped_bytes;
         out->truncated = t->rlog.truncated;
+        out->n_damage = t->rlog.n_damage;
+        memcpy(out->damage, t->rlog.damage, sizeof out->damage);
     }
 }
 

@@ -9,6 +9,7 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include "sch_logread.h"
 
 typedef struct sch_transport sch_transport_t;
 
@@ -54,9 +55,11 @@ double sch_progress(const sch_transport_t *t);
 typedef struct {
     long events;          /* log events read */
     long other_channels;  /* events on channels not subscribed */
-    long resyncs;         /* damaged event headers skipped */
+    long resyncs;         /* damaged regions (event headers) skipped */
     long long skipped_bytes;
     int truncated;        /* the log ended inside an event */
+    int n_damage;         /* the first regions: offset and length */
+    sch_log_damage_t damage[SCH_LOG_DAMAGE_MAX];
 } sch_transport_stats_t;
 
 void sch_stats(const sch_transport_t *t, sch_transport_stats_t *out);

@@ -221,12 +221,17 @@ static void test_unknown_units_and_too_many_units(void **state)
     deliver(SCH_CH_TEMPERATURE, enc_temperature(99, 0));
     assert_int_equal(g_units.n, 0);
     assert_int_equal(g_units.unknown_unit, 2);
-    /* HS_MAX_UNITS units at most; the rest are counted */
-    for (id = 10; id < 10 + HS_MAX_UNITS + 2; id++) {
+    /* HS_MAX_UNITS streaming units at most; the rest are counted */
+    for (id = 10; id < 10 + HS_MAX_UNITS; id++) {
+        deliver(SCH_CH_IMU_CONFIG, enc_config(id, DTH_LSB));
+        deliver(SCH_CH_IMU_RAW, enc_imu(id, 0));
+    }
+    for (; id < 10 + HS_MAX_UNITS + 2; id++) {
         deliver(SCH_CH_IMU_CONFIG, enc_config(id, DTH_LSB));
     }
     assert_int_equal(g_units.n, HS_MAX_UNITS);
     assert_int_equal(g_units.too_many_units, 2);
+    assert_int_equal(g_units.evicted, 0);
     /* units are kept in unit_id order whatever the arrival order */
     deliver(SCH_CH_IMU_CONFIG, enc_config(3, DTH_LSB));
     assert_int_equal(g_units.n, HS_MAX_UNITS);
@@ -238,18 +243,122 @@ static void test_refused_config_and_changes(void **state)
     (void)state;
     deliver(SCH_CH_IMU_CONFIG, enc_config(5, NAN)); /* well-formed, but absurd */
     deliver(SCH_CH_IMU_CONFIG, enc_config(6, -1e-7));
-    assert_int_equal(g_units.bad_config, 2);
+    deliver(SCH_CH_IMU_CONFIG, enc_config(5, INFINITY));
+    assert_int_equal(g_units.bad_config, 3);
+    /* a refused configuration takes no slot; it is counted per unit_id */
+    assert_int_equal(g_units.n, 0);
+    assert_int_equal(g_units.n_refused, 2);
+    assert_int_equal(g_units.refused[0].unit_id, 5);
+    assert_int_equal(g_units.refused[0].count, 2);
+    assert_int_equal(g_units.refused[1].unit_id, 6);
+    assert_int_equal(g_units.refused[1].count, 1);
     deliver(SCH_CH_IMU_RAW, enc_imu(5, 0));
-    assert_int_equal(unit(5)->before_config, 1);
-    assert_int_equal(unit(5)->configured, 0);
+    assert_null(unit(5));
+    assert_int_equal(g_units.unknown_unit, 1);
     /* a valid configuration later starts the unit */
     deliver(SCH_CH_IMU_CONFIG, enc_config(5, DTH_LSB));
     assert_int_equal(unit(5)->configured, 1);
     /* a different configuration mid-run is ignored and counted */
     deliver(SCH_CH_IMU_CONFIG, enc_config(5, 2 * DTH_LSB));
     deliver(SCH_CH_IMU_CONFIG, enc_config(5, DTH_LSB));
-    assert_int_equal(unit(5)->config_changes, 1);
+    deliver(SCH_CH_IMU_CONFIG, enc_config(5, NAN));
+    assert_int_equal(unit(5)->config_changes, 2);
     assert_true(unit(5)->stream.dtheta_lsb == DTH_LSB);
+}
+
+/* Issue 13, class 4: eight refused configurations (NaN LSB) and eight
+ * valid ones of foreign unit_ids, all before the real unit's clean stream,
+ * and again in the middle of it, cannot keep the real unit from a slot. */
+static void test_foreign_configs_cannot_deny_service(void **state)
+{
+    sc_result_t r;
+    int32_t id;
+    int round;
+    (void)state;
+    for (round = 0; round < 3; round++) {
+        for (id = 100; id < 100 + HS_MAX_UNITS; id++) {
+            deliver(SCH_CH_IMU_CONFIG, enc_config(id, NAN));
+        }
+        for (id = 200; id < 200 + HS_MAX_UNITS; id++) {
+            deliver(SCH_CH_IMU_CONFIG, enc_config(id, DTH_LSB));
+        }
+    }
+    assert_int_equal(g_units.n, HS_MAX_UNITS); /* the valid foreign ones, idle */
+    assert_int_equal(g_units.bad_config, 3 * HS_MAX_UNITS);
+    assert_int_equal(g_units.n_refused, HS_MAX_UNITS);
+    assert_int_equal(g_units.refused[0].count, 3);
+    deliver(SCH_CH_IMU_CONFIG, enc_config(1, DTH_LSB));
+    assert_non_null(unit(1));
+    assert_int_equal(g_units.evicted, 1);
+    feed_unit1(0, 1000);
+    for (id = 200; id < 200 + 2 * HS_MAX_UNITS; id++) { /* more, mid-stream */
+        deliver(SCH_CH_IMU_CONFIG, enc_config(id, id & 1 ? NAN : DTH_LSB));
+    }
+    feed_unit1(1000, 1000);
+    assert_non_null(unit(1)); /* a streaming unit is never evicted */
+    assert_int_equal(hs_unit_result(unit(1), &r), SC_OK);
+    assert_int_equal(r.counters.samples, 2000);
+    assert_int_equal(r.phase, SC_PHASE_RUNNING);
+}
+
+/* Issue 13, class 1: a utime with a flipped high bit (+2^62, and others)
+ * neither hangs the tick loop nor reaches the library; an absurd jump is
+ * counted, and a clock that really stepped is followed after
+ * HS_REBASE_RUN samples. */
+static void test_absurd_time_jumps(void **state)
+{
+    sc_result_t r;
+    int bit;
+    long ticks;
+    (void)state;
+    deliver(SCH_CH_IMU_CONFIG, enc_config(1, DTH_LSB));
+    feed_unit1(0, 1000);
+    ticks = g_ticks;
+    for (bit = 33; bit < 64; bit++) { /* 33: +2.4 h, 62: +2^62 us, 63: the sign */
+        selfcal_imu_raw_t m;
+        memset(&m, 0, sizeof m);
+        m.unit_id = 1;
+        m.seq = 1000;
+        m.utime = (int64_t)((uint64_t)1001 * 10000 ^ ((uint64_t)1 << bit));
+        m.dv[2] = (int32_t)(G / RATE / DV_LSB + 0.5);
+        deliver(SCH_CH_IMU_RAW, selfcal_imu_raw_t_encode(g_buf, 0, (int)sizeof g_buf, &m));
+    }
+    {
+        selfcal_imu_raw_t m; /* INT64_MIN + 10 and INT64_MAX: outside HS_UTIME_LIMIT */
+        memset(&m, 0, sizeof m);
+        m.unit_id = 1;
+        m.seq = 1000;
+        m.utime = INT64_MIN + 10;
+        deliver(SCH_CH_IMU_RAW, selfcal_imu_raw_t_encode(g_buf, 0, (int)sizeof g_buf, &m));
+        m.seq = 1001;
+        m.utime = INT64_MAX;
+        deliver(SCH_CH_IMU_RAW, selfcal_imu_raw_t_encode(g_buf, 0, (int)sizeof g_buf, &m));
+    }
+    assert_int_equal(unit(1)->time_jumps, 31 + 2);
+    assert_int_equal(g_units.time_jumps, 31 + 2);
+    assert_int_equal(g_ticks, ticks); /* no tick from a dropped sample */
+    feed_unit1(1000, 1000);
+    assert_int_equal(hs_unit_result(unit(1), &r), SC_OK);
+    assert_int_equal(r.counters.samples, 2000); /* only the damaged ones lost */
+    assert_int_equal(r.counters.time_anomalies, 0);
+    assert_true(g_ticks >= ticks + 9 && g_ticks <= ticks + 11); /* 10 s of stream */
+    /* a real clock step of 10 days: after HS_REBASE_RUN samples, followed */
+    {
+        int k;
+        for (k = 0; k < 20; k++) {
+            selfcal_imu_raw_t m;
+            memset(&m, 0, sizeof m);
+            m.unit_id = 1;
+            m.seq = 2000 + k;
+            m.utime = (int64_t)864000 * 1000000 + (int64_t)k * 10000;
+            m.dv[2] = (int32_t)(G / RATE / DV_LSB + 0.5);
+            deliver(SCH_CH_IMU_RAW, selfcal_imu_raw_t_encode(g_buf, 0, (int)sizeof g_buf, &m));
+        }
+    }
+    assert_int_equal(unit(1)->time_rebases, 1);
+    assert_int_equal(unit(1)->time_jumps, 33 + HS_REBASE_RUN - 1);
+    assert_int_equal(hs_unit_result(unit(1), &r), SC_OK);
+    assert_int_equal(r.counters.samples, 2000 + 20 - (HS_REBASE_RUN - 1));
 }
 
 static void test_seq_gaps_and_duplicates(void **state)
@@ -302,6 +411,8 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_random_bytes_on_every_channel, setup, teardown),
         cmocka_unit_test_setup_teardown(test_unknown_units_and_too_many_units, setup, teardown),
         cmocka_unit_test_setup_teardown(test_refused_config_and_changes, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_foreign_configs_cannot_deny_service, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_absurd_time_jumps, setup, teardown),
         cmocka_unit_test_setup_teardown(test_seq_gaps_and_duplicates, setup, teardown),
         cmocka_unit_test_setup_teardown(test_end_of_run, setup, teardown),
     };

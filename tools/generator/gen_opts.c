@@ -1,5 +1,6 @@
 /* gen_opts.c - command line of the generator (gen_opts.h). */
 #include <errno.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 #include "sch_text.h"
@@ -8,6 +9,12 @@
 
 /* Default pace of live output: the default 37-minute plan in about 37 s. */
 #define GEN_DEFAULT_SPEED 60.0
+/* The ranges of the options (docs/HOST.md) */
+#define GEN_SPEED_MAX 1e6
+#define GEN_DURATION_MAX_S 1e6          /* 11.6 days */
+#define GEN_SEGMENT_MAX_S 1e5
+#define GEN_UTIME0_MAX 4102444800000000.0 /* 2100-01-01 */
+#define GEN_NAME_MAX 4095
 
 void gen_opts_default(gen_opts_t *o)
 {
@@ -67,6 +74,47 @@ static int integer(const char *s, long long *out)
     errno = 0;
     *out = strtoll(s, &end, 10);
     return errno == 0 && end != s && *end == 0 ? 0 : -1;
+}
+
+/* Every option has a range (issue 13): a value outside it is refused, so
+ * that no product of them (samples = duration x rate, a period in us) can
+ * overflow or make a run without end. */
+static int check_ranges(const gen_opts_t *o, char *err, size_t n)
+{
+    const struct {
+        const char *opt;
+        double v, lo, hi;
+        const char *unit;
+    } k[] = {
+        {"--speed", o->speed, 0.0, GEN_SPEED_MAX, "x real time"},
+        {"--duration", o->plan.duration, 0.0, GEN_DURATION_MAX_S, "s (0: the plan's own)"},
+        {"--rate", o->plan.rate_deg_s, -300.0, 300.0, "deg/s"},
+        {"--t-initial", o->plan.t_initial, 0.0, GEN_SEGMENT_MAX_S, "s"},
+        {"--t-pause", o->plan.t_pause, 0.0, GEN_SEGMENT_MAX_S, "s"},
+        {"--t-rotate", o->plan.t_rotate, 0.0, GEN_SEGMENT_MAX_S, "s"},
+        {"--t-remount", o->plan.t_remount, 0.0, GEN_SEGMENT_MAX_S, "s"},
+        {"--t-reorient", o->plan.t_reorient, 0.0, GEN_SEGMENT_MAX_S, "s"},
+        {"--blocks", (double)o->plan.blocks, 0.0, 100.0, "(0: the plan's own)"},
+        {"--gyro-bi", o->gyro_bi_degh, 0.0, 1000.0, "deg/h"},
+        {"--acc-bi", o->acc_bi_mg, 0.0, 1000.0, "mg"},
+        {"--utime0", (double)o->utime0, 0.0, GEN_UTIME0_MAX, "us"},
+    };
+    size_t i;
+    const char *names[] = {o->log_path, o->url, o->truth_path, o->write_truth_path};
+    for (i = 0; i < sizeof k / sizeof k[0]; i++) {
+        if (!(k[i].v >= k[i].lo && k[i].v <= k[i].hi)) {
+            snprintf(err, n, "%s: %g to %g %s, not %g", k[i].opt, k[i].lo, k[i].hi, k[i].unit,
+                     k[i].v);
+            return -1;
+        }
+    }
+    for (i = 0; i < sizeof names / sizeof names[0]; i++) {
+        if (names[i] != NULL && (names[i][0] == 0 || strlen(names[i]) > GEN_NAME_MAX)) {
+            snprintf(err, n, "a file name or URL of 1 to %d bytes", GEN_NAME_MAX);
+            return -1;
+        }
+    }
+    return 0;
 }
 
 int gen_opts_parse(int argc, char **argv, gen_opts_t *o, char *err, size_t n)
@@ -147,8 +195,12 @@ int gen_opts_parse(int argc, char **argv, gen_opts_t *o, char *err, size_t n)
             o->plan.kind = GEN_PLAN_CUSTOM;
         } else if (strcmp(a, "--seed") == 0 || strcmp(a, "--units") == 0 ||
                    strcmp(a, "--blocks") == 0 || strcmp(a, "--utime0") == 0) {
-            if (integer(v, &ll) != 0) {
-                snprintf(err, n, "%s: not an integer: '%s'", a, v);
+            if (integer(v, &ll) != 0 || ll < (strcmp(a, "--units") == 0 ? 1 : 0) ||
+                ll > (strcmp(a, "--seed") == 0     ? (long long)INT64_MAX
+                      : strcmp(a, "--utime0") == 0 ? (long long)GEN_UTIME0_MAX
+                      : strcmp(a, "--units") == 0  ? (long long)SC_SIM_MAX_UNITS
+                                                   : 100LL)) {
+                snprintf(err, n, "%s: not an integer in its range: '%s'", a, v);
                 return -1;
             }
             if (strcmp(a, "--seed") == 0) {
@@ -199,6 +251,9 @@ int gen_opts_parse(int argc, char **argv, gen_opts_t *o, char *err, size_t n)
     }
     if (o->live == (o->log_path != NULL)) {
         snprintf(err, n, "give exactly one of --lcm [URL] and --log FILE");
+        return -1;
+    }
+    if (check_ranges(o, err, n) != 0) {
         return -1;
     }
     if (o->units < 1 || o->units > SC_SIM_MAX_UNITS) {

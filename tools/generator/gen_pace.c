@@ -1,6 +1,7 @@
 /* gen_pace.c - real-time pacing of live output (gen_pace.h). */
 #include <time.h>
 #include "gen_pace.h"
+#include "sch_time.h"
 
 double gen_pace_now(void)
 {
@@ -33,7 +34,7 @@ void gen_pace_wait(const gen_pace_t *p, int64_t utime)
     if (!(p->speed > 0.0)) {
         return;
     }
-    ahead = p->wall0 + 1e-6 * (double)(utime - p->utime0) / p->speed - gen_pace_now();
+    ahead = p->wall0 + sch_time_seconds(utime, p->utime0) / p->speed - gen_pace_now();
     /* sleep in steps of at least a millisecond: fewer, longer sleeps */
     if (ahead > 1e-3) {
         gen_pace_sleep(ahead);

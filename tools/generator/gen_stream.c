@@ -2,6 +2,7 @@
 #include <stdio.h>
 #include <string.h>
 #include "gen_stream.h"
+#include "sch_time.h"
 
 #define TABLE_PERIOD_US 100000  /* turntable_t at 10 Hz */
 #define CONFIG_PERIOD_US 1000000 /* imu_config_t and truth at 1 Hz */
@@ -38,7 +39,7 @@ static void emit_config_and_truth(run_t *r, int64_t utime)
 static void emit_table(run_t *r, int64_t utime)
 {
     sc_sim_table_t tt;
-    const double t = 1e-6 * (double)(utime - r->g->sim->cfg.utime0);
+    const double t = sch_time_seconds(utime, r->g->sim->cfg.utime0);
     if (sc_sim_table_at(r->g->sim, t, &tt) == SC_OK) {
         check(r, gen_emit_turntable(r->g->emit, &tt, r->table_seq++, utime));
     }
@@ -109,7 +110,7 @@ int gen_stream_run(const gen_stream_t *g, gen_stream_stats_t *st)
         }
         check(&r, gen_emit_control(g->emit, -1, "end", last));
     }
-    st->sim_s = 1e-6 * (double)(last - g->sim->cfg.utime0);
+    st->sim_s = sch_time_seconds(last, g->sim->cfg.utime0);
     st->sim_error = rc < 0;
     return r.failed_log || rc < 0 ? -1 : 0;
 }
