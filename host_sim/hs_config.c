@@ -313,20 +313,18 @@ int hs_config_load(const char *path, sc_grade_t grade, int grade_given, hs_confi
         snprintf(err, n, "%s: bad base grade", path);
         return -1;
     }
-    f = fopen(path, "r");
+    f = sch_text_open_regular(path);
     if (f == NULL) {
-        snprintf(err, n, "--config: cannot open '%s': %s", path, strerror(errno));
+        const int e = errno;
+        snprintf(err, n, "--config: cannot open '%s': %s", path,
+                 e == EISDIR ? "a directory, not a regular file"
+                 : e == EINVAL ? "not a regular file (a device, pipe or socket)"
+                               : strerror(e));
         return -1;
     }
     {
         struct stat st;
-        if (fstat(fileno(f), &st) != 0 || !S_ISREG(st.st_mode)) {
-            snprintf(err, n, "--config: '%s' is not a regular file%s", path,
-                     S_ISDIR(st.st_mode) ? " (a directory)" : "");
-            fclose(f);
-            return -1;
-        }
-        if (st.st_size > MAX_FILE_BYTES) {
+        if (fstat(fileno(f), &st) == 0 && st.st_size > MAX_FILE_BYTES) {
             snprintf(err, n, "--config: '%s' is larger than %ld bytes", path, MAX_FILE_BYTES);
             fclose(f);
             return -1;

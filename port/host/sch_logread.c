@@ -23,7 +23,7 @@ int sch_logread_open(sch_logread_t *r, const char *path)
 {
     struct stat st;
     memset(r, 0, sizeof *r);
-    r->fd = open(path, O_RDONLY);
+    r->fd = open(path, O_RDONLY | O_NONBLOCK); /* a FIFO must not block the open */
     if (r->fd < 0) {
         return -1;
     }

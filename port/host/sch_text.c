@@ -5,7 +5,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <unistd.h>
 #include "sch_text.h"
 
 int sch_text_number(const char *s, double *out)
@@ -74,23 +76,46 @@ int sch_text_words(char *s, char **w, int max)
     }
 }
 
+FILE *sch_text_open_regular(const char *path)
+{
+    struct stat st;
+    FILE *f;
+    int e;
+    const int fd = open(path, O_RDONLY | O_NONBLOCK);
+    if (fd < 0) {
+        return NULL;
+    }
+    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+        e = S_ISDIR(st.st_mode) ? EISDIR : EINVAL;
+        close(fd);
+        errno = e;
+        return NULL;
+    }
+    if (fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) & ~O_NONBLOCK) != 0 ||
+        (f = fdopen(fd, "r")) == NULL) {
+        e = errno;
+        close(fd);
+        errno = e;
+        return NULL;
+    }
+    return f;
+}
+
+static const char *open_why(int e)
+{
+    return e == EISDIR ? "a directory, not a regular file"
+           : e == EINVAL ? "not a regular file (a device, pipe or socket)"
+                         : strerror(e);
+}
+
 char *sch_text_slurp(const char *path, size_t max_bytes, char *err, size_t n)
 {
-    FILE *f = fopen(path, "rb");
+    FILE *f = sch_text_open_regular(path);
     char *buf = NULL;
     size_t len = 0, cap = 0;
     if (f == NULL) {
-        snprintf(err, n, "%s: cannot open: %s", path, strerror(errno));
+        snprintf(err, n, "%s: cannot open: %s", path, open_why(errno));
         return NULL;
-    }
-    {
-        struct stat st;
-        if (fstat(fileno(f), &st) != 0 || !S_ISREG(st.st_mode)) {
-            snprintf(err, n, "%s: not a regular file%s", path,
-                     S_ISDIR(st.st_mode) ? " (a directory)" : "");
-            fclose(f);
-            return NULL;
-        }
     }
     for (;;) {
         if (len == cap) {

@@ -9,6 +9,7 @@
 #define SCH_TEXT_H
 
 #include <stddef.h>
+#include <stdio.h>
 #include "sc_params.h"
 
 /* The whole of s as a number (strtod: "inf" and "nan" included). */
@@ -31,6 +32,11 @@ int sch_text_words(char *s, char **w, int max);
 /* The whole file, NUL-terminated (free it): NULL, with a reason in err,
  * if it cannot be read, is larger than max_bytes or holds a NUL byte. */
 char *sch_text_slurp(const char *path, size_t max_bytes, char *err, size_t n);
+
+/* fopen(path, "r") of a regular file only: a FIFO, a device (/dev/zero)
+ * or a directory is refused without blocking or reading it. NULL with
+ * errno set (EISDIR, EINVAL for another kind of file) if it fails. */
+FILE *sch_text_open_regular(const char *path);
 
 /* Length (1..4) of the well-formed UTF-8 character (RFC 3629: no overlong
  * forms, no surrogates, at most U+10FFFF) at s, of the n bytes left; 0 if

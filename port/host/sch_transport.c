@@ -73,7 +73,11 @@ sch_transport_t *sch_open_log(const char *path, int write, char *err, size_t err
     } else {
         t->mode = SCH_LOG_READ;
         if (sch_logread_open(&t->rlog, path) != 0) {
-            snprintf(err, errlen, "cannot open log file '%s': %s", path, strerror(errno));
+            const int e = errno;
+            snprintf(err, errlen, "cannot open log file '%s': %s", path,
+                     e == EISDIR ? "a directory, not a log file"
+                     : e == EINVAL ? "not a regular file (a device, pipe or socket)"
+                                   : strerror(e));
             free(t);
             return NULL;
         }

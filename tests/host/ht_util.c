@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 #include "ht_util.h"
+#include "ht_strict_json.h"
 
 static char g_dir[256];
 
@@ -137,12 +138,20 @@ static int load_unit(const hj_t *u, ht_unit_t *out)
 
 int ht_load_result(const char *path, ht_result_t *r)
 {
-    char *text = ht_slurp(path, NULL);
+    size_t len = 0;
+    char *text = ht_slurp(path, &len);
     const hj_t *units;
+    char why[256];
     int i;
     memset(r, 0, sizeof *r);
     if (text == NULL) {
         printf("    no result file %s\n", path);
+        return -1;
+    }
+    /* every result file the tests read is checked strictly first (issue 13) */
+    if (ht_json_strict(text, len, why, sizeof why) != 0) {
+        printf("    %s: not strict RFC 8259 JSON / UTF-8: %s\n", path, why);
+        free(text);
         return -1;
     }
     r->doc = hj_parse(text);
