@@ -8,10 +8,15 @@
 #   group is routable, else a private network namespace, as root)
 #   DEMO_SPEED=X  real-time multiple of the generator (default: its own, 60)
 #   DEMO_URL=URL  LCM URL (default udpm://239.255.76.67:7667?ttl=0)
+#   DEMO_LIMIT=S  bound of the generator's run (default 900 s); host_sim is
+#                 bounded by its --timeout 30 plus 30 s; past a bound the
+#                 process is killed and the demo fails with a message
 set -u
 bin=$1
 out=$2
 here=$(cd "$(dirname "$0")" && pwd)
+# shellcheck source=../scripts/lcm_tools.sh
+. "$here/../scripts/lcm_tools.sh"
 url=${DEMO_URL:-udpm://239.255.76.67:7667?ttl=0}
 group=$(printf '%s' "$url" | sed -n 's|^udpm://\([0-9.]*\).*|\1|p')
 mode=${DEMO_NETNS:-auto}
@@ -50,15 +55,17 @@ for _ in $(seq 100); do
 done
 if [ ! -f "$out/ready" ]; then
     echo "demo: host_sim did not start" >&2
-    wait "$hs"
+    stop_helper "$hs" 2
     exit 1
 fi
 speed=()
 [ -n "${DEMO_SPEED:-}" ] && speed=(--speed "$DEMO_SPEED")
 echo "demo: generator live: nav grade, self-heating, three-cycle plan (about 37 minutes of data)" >&2
-"$bin/sc_gen" --lcm "$url" --grade nav --profile self-heating --plan three-cycles "${speed[@]}"
+timeout -s KILL "${DEMO_LIMIT:-900}" \
+    "$bin/sc_gen" --lcm "$url" --grade nav --profile self-heating --plan three-cycles "${speed[@]}"
 gen_rc=$?
-wait "$hs"
+[ "$gen_rc" = 137 ] && echo "demo: the generator ran past ${DEMO_LIMIT:-900} s: killed" >&2
+bounded_wait "$hs" 60 "demo: host_sim"
 hs_rc=$?
 cat "$out/report.txt"
 if [ "$gen_rc" != 0 ] || [ "$hs_rc" != 0 ]; then

@@ -66,6 +66,32 @@ int ht_sh(const char *fmt, ...)
     return WEXITSTATUS(st);
 }
 
+int ht_sh_bounded(int seconds, const char *fmt, ...)
+{
+    char cmd[3000], q[3900];
+    va_list ap;
+    size_t i, o = 0;
+    int rc;
+    va_start(ap, fmt);
+    vsnprintf(cmd, sizeof cmd, fmt, ap);
+    va_end(ap);
+    /* sh -c '...': the command may start with VAR=value words */
+    for (i = 0; cmd[i] != 0 && o + 5 < sizeof q; i++) {
+        if (cmd[i] == '\'') {
+            memcpy(q + o, "'\\''", 4);
+            o += 4;
+        } else {
+            q[o++] = cmd[i];
+        }
+    }
+    q[o] = 0;
+    rc = ht_sh("timeout -s KILL %d sh -c '%s'", seconds, q);
+    if (rc == 137 || rc == 124) {
+        printf("    FAILED: ran past its limit of %d s and was killed: %s\n", seconds, cmd);
+    }
+    return rc;
+}
+
 char *ht_slurp(const char *path, size_t *len)
 {
     FILE *f = fopen(path, "rb");

@@ -27,6 +27,13 @@ const char *ht_path(const char *name);
 /* Runs a command through /bin/sh; its exit status (-1 if it did not exit). */
 int ht_sh(const char *fmt, ...);
 
+/* Runs a command through /bin/sh under timeout(1): past `seconds` the
+ * command's whole process group gets SIGKILL, a message is printed and
+ * the status is 137 (a test that would hang fails instead). */
+int ht_sh_bounded(int seconds, const char *fmt, ...);
+/* The bound of the network-namespace runs (netns_run.sh), seconds. */
+#define HT_NETNS_LIMIT_S 300
+
 /* Whole file, NUL-terminated (free it); NULL if unreadable. */
 char *ht_slurp(const char *path, size_t *len);
 /* 1 if both files exist and are byte-identical. */

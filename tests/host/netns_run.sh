@@ -28,7 +28,19 @@
 # OUT/net.txt then holds the kernel's view: the qdisc's statistics and the
 # UDP counters of /proc/net/snmp (RcvbufErrors: datagrams dropped because a
 # socket's receive buffer was full).
+#
+# Bounds (issue 13): lcm-logger is the one of the LCM built against
+# (scripts/lcm_tools.sh: never a Python wrapper first on PATH, which
+# ignores SIGINT in the background); helpers are stopped with SIGTERM, then
+# SIGKILL; every wait is bounded (NETNS_LIMIT s for the generator, default
+# 600; host_sim its --timeout plus NETNS_GRACE, default 30); a process past
+# its bound is killed and the run fails with a message (exit status 124).
 set -u
+here=$(cd "$(dirname "$0")" && pwd)
+# shellcheck source=../../scripts/lcm_tools.sh
+. "$here/../../scripts/lcm_tools.sh"
+limit=${NETNS_LIMIT:-600}
+grace=${NETNS_GRACE:-30}
 mode=$1
 shift
 ttl=0
@@ -43,10 +55,17 @@ url="udpm://239.255.76.67:7667?ttl=$ttl"
 peer=""
 run_hs=()
 
+cleanup() {
+    local p
+    for p in ${gen:-} ${hs:-} ${logger:-} ${stopper:-} $peer; do
+        stop_helper "$p" 1
+    done
+}
+
 fail() {
     echo "netns_run: $*" >&2
-    [ -n "$peer" ] && kill "$peer" 2>/dev/null
-    exit 1
+    cleanup
+    exit "${fail_status:-1}"
 }
 
 faults=""
@@ -64,7 +83,7 @@ if [ "$mode" = loopback ]; then
     fi
 else
     # the calibration PC: a second namespace, held open by a sleeping process
-    unshare -n sleep 120 &
+    unshare -n sleep "$((limit + grace + 60))" &
     peer=$!
     for _ in $(seq 50); do
         [ "$(readlink /proc/$peer/ns/net)" != "$(readlink /proc/self/ns/net)" ] && break
@@ -99,8 +118,9 @@ rm -f "$out/live.json" "$out/host.txt"
 start_hs
 logger=""
 rm -f "$out/recorded.lcmlog"
-if [ "$mode" = loopback ] && [ -z "$faults" ] && command -v lcm-logger >/dev/null; then
-    lcm-logger -q -f --lcm-url="$url&recv_buf_size=4194304" "$out/recorded.lcmlog" \
+logger_bin=$(lcm_tool lcm-logger)
+if [ "$mode" = loopback ] && [ -z "$faults" ] && [ -n "$logger_bin" ]; then
+    "$logger_bin" -q -f --lcm-url="$url&recv_buf_size=4194304" "$out/recorded.lcmlog" \
         >"$out/logger.txt" 2>&1 &
     logger=$!
     sleep 0.5 # lcm-logger has no ready signal
@@ -116,27 +136,36 @@ gen=$!
 if [ -n "${HOST_KILL_AT:-}" ]; then
     sleep "$HOST_KILL_AT"
     kill -KILL "$hs"
-    wait "$hs" 2>/dev/null
+    wait "$hs" 2>/dev/null # SIGKILL: bounded
     echo "netns_run: host_sim SIGKILLed, restarting it with --resume" >>"$out/host.txt"
     start_hs --resume
 fi
-wait "$gen"
+fail_status=124
+bounded_wait "$gen" "$limit" "netns_run: sc_gen"
 gen_rc=$?
+[ "$gen_rc" = 124 ] && fail "sc_gen ran past $limit s (NETNS_LIMIT)"
+gen=""
 if [ -n "$stopper" ]; then
-    wait "$stopper"
+    bounded_wait "$stopper" "$((${HOST_STOP_FOR:-2} + 10))" "netns_run: the SIGSTOP helper"
+    stopper=""
     kill -CONT "$hs" 2>/dev/null # never leave it stopped
 fi
-wait "$hs"
+bounded_wait "$hs" "$((${HOST_TIMEOUT:-20} + grace))" "netns_run: host_sim"
 hs_rc=$?
+[ "$hs_rc" = 124 ] && fail "host_sim ran past its --timeout + $grace s"
+hs=""
+fail_status=1
 if [ -n "$logger" ]; then
     sleep 0.2
-    kill -INT "$logger" 2>/dev/null
-    wait "$logger"
+    # SIGTERM (lcm-logger flushes and exits on it), SIGKILL 5 s later
+    stop_helper "$logger" 5 || echo "netns_run: lcm-logger ignored SIGTERM: killed" >&2
+    logger=""
 fi
 if [ -n "$faults" ]; then
     { tc -s qdisc show dev lo; grep '^Udp:' /proc/net/snmp; } >"$out/net.txt" 2>&1
 fi
-[ -n "$peer" ] && kill "$peer" 2>/dev/null
+[ -n "$peer" ] && stop_helper "$peer" 1
+peer=""
 [ "$gen_rc" = 0 ] || fail "sc_gen failed ($gen_rc): $(cat "$out/gen.txt")"
 [ "$hs_rc" = 0 ] || fail "host_sim failed ($hs_rc): $(cat "$out/host.txt")"
 exit 0

@@ -507,6 +507,54 @@ static void test_nul_byte_in_config_line(void **state)
     free(t);
 }
 
+/* -------------------------------------------------------------- class 7 */
+
+/* A fake lcm-logger first on PATH (as LCM's Python package installs one)
+ * that ignores SIGINT and SIGTERM: the scripts do not pick it up, and a
+ * helper that ignores signals is still stopped, within a bound. */
+static void test_shadowed_lcm_logger(void **state)
+{
+    char fake[400], lib[400];
+    FILE *f;
+    int rc;
+    char *t;
+    (void)state;
+    snprintf(fake, sizeof fake, "%s", ht_path("fakebin"));
+    snprintf(lib, sizeof lib, "%s/../../scripts/lcm_tools.sh", HOST_TEST_DIR);
+    assert_int_equal(ht_sh("mkdir -p %s", fake), 0);
+    f = fopen(ht_path("fakebin/lcm-logger"), "w");
+    assert_non_null(f);
+    fputs("#!/bin/sh\n# as a Python wrapper in the background: deaf to INT (and TERM here)\n"
+          "trap '' INT TERM\nwhile :; do sleep 1; done\n",
+          f);
+    fclose(f);
+    assert_int_equal(ht_sh("chmod +x %s/lcm-logger", fake), 0);
+    /* the tool of the LCM built against, not the first on PATH */
+    rc = ht_sh("PATH=%s:$PATH bash -c '. %s; lcm_tool lcm-logger' >%s", fake, lib,
+               ht_path("tool.txt"));
+    t = text_of("tool.txt");
+    printf("    lcm-logger first on PATH: %s/lcm-logger (a script); lcm_tool: %s", fake,
+           rc == 0 ? t : "(none: liblcm-bin not installed)\n");
+    if (rc == 0) {
+        assert_null(strstr(t, fake));
+        assert_non_null(strstr(t, "/lcm-logger"));
+    }
+    free(t);
+    /* started in the background of a non-interactive shell: stop_helper
+     * ends it (SIGTERM ignored, then SIGKILL), bounded_wait gives up */
+    rc = ht_sh_bounded(30,
+                       "PATH=%s:$PATH bash -c '. %s; lcm-logger & p=$!; sleep 0.3; "
+                       "stop_helper $p 1; echo stop=$?; lcm-logger & q=$!; "
+                       "bounded_wait $q 1 fake-logger; echo wait=$?' >%s 2>&1",
+                       fake, lib, ht_path("stop.txt"));
+    t = text_of("stop.txt");
+    if (rc != 0 || strstr(t, "stop=1") == NULL || strstr(t, "wait=124") == NULL ||
+        strstr(t, "fake-logger: still running after 1 s: killed") == NULL) {
+        fail_msg("helper not stopped within its bound (status %d): %s", rc, t);
+    }
+    free(t);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -517,6 +565,7 @@ int main(void)
         cmocka_unit_test(test_foreign_configs_and_hostile_names),
         cmocka_unit_test(test_strict_validator),
         cmocka_unit_test(test_nul_byte_in_config_line),
+        cmocka_unit_test(test_shadowed_lcm_logger),
     };
     return cmocka_run_group_tests_name("host: hostile input, round two (issue 13)", tests,
                                        setup_log, teardown_log);

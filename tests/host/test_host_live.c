@@ -144,7 +144,7 @@ static void test_live_over_loopback(void **state)
     if (!namespaces_available()) {
         skip();
     }
-    assert_int_equal(ht_sh("unshare -n bash %s/netns_run.sh loopback %s %s " GEN_ARGS " --speed " SPEED,
+    assert_int_equal(ht_sh_bounded(HT_NETNS_LIMIT_S, "unshare -n bash %s/netns_run.sh loopback %s %s " GEN_ARGS " --speed " SPEED,
                            HOST_TEST_DIR, HOST_BIN_DIR, ht_dir()),
                      0);
     check_live("loopback, ttl=0", ht_path("live.json"));
@@ -157,10 +157,37 @@ static void test_live_two_hosts_over_veth(void **state)
     if (!namespaces_available()) {
         skip();
     }
-    assert_int_equal(ht_sh("unshare -n bash %s/netns_run.sh veth 1 %s %s " GEN_ARGS " --speed " SPEED,
+    assert_int_equal(ht_sh_bounded(HT_NETNS_LIMIT_S, "unshare -n bash %s/netns_run.sh veth 1 %s %s " GEN_ARGS " --speed " SPEED,
                            HOST_TEST_DIR, HOST_BIN_DIR, ht_dir()),
                      0);
     check_live("two namespaces over veth, ttl=1", ht_path("live.json"));
+}
+
+/* Issue 13: with a fake lcm-logger first on PATH that ignores SIGINT and
+ * SIGTERM (LCM's Python package installs such a wrapper), the run still
+ * ends within its bound and records with the real lcm-logger. */
+static void test_shadowed_lcm_logger_does_not_hang(void **state)
+{
+    FILE *f;
+    (void)state;
+    if (!namespaces_available()) {
+        skip();
+    }
+    assert_int_equal(ht_sh("mkdir -p %s", ht_path("fakebin")), 0);
+    f = fopen(ht_path("fakebin/lcm-logger"), "w");
+    assert_non_null(f);
+    fputs("#!/bin/sh\ntrap '' INT TERM\nwhile :; do sleep 1; done\n", f);
+    fclose(f);
+    assert_int_equal(ht_sh("chmod +x %s", ht_path("fakebin/lcm-logger")), 0);
+    assert_int_equal(ht_sh_bounded(120, "PATH=%s:$PATH unshare -n bash %s/netns_run.sh loopback "
+                                        "%s %s --duration 60 --utime0 0 --speed 100",
+                                   ht_path("fakebin"), HOST_TEST_DIR, HOST_BIN_DIR, ht_dir()),
+                     0);
+    if (ht_sh("test -s %s", ht_path("recorded.lcmlog")) == 0) {
+        printf("    the real lcm-logger recorded the run; the fake on PATH was never started\n");
+    }
+    /* no fake left running (the bracket keeps pgrep's own shell out) */
+    assert_int_equal(ht_sh("pgrep -f '%s/fakebi[n]/lcm-logger' >/dev/null", ht_dir()), 1);
 }
 
 /* ttl=0 keeps the datagrams on the sending machine: the other PC hears
@@ -172,7 +199,7 @@ static void test_ttl0_stays_on_the_machine(void **state)
     if (!namespaces_available()) {
         skip();
     }
-    assert_int_equal(ht_sh("HOST_TIMEOUT=1 unshare -n bash %s/netns_run.sh veth 0 %s %s "
+    assert_int_equal(ht_sh_bounded(HT_NETNS_LIMIT_S, "HOST_TIMEOUT=1 unshare -n bash %s/netns_run.sh veth 0 %s %s "
                            "--duration 60 --speed 100",
                            HOST_TEST_DIR, HOST_BIN_DIR, ht_dir()),
                      0);
@@ -188,6 +215,7 @@ int main(void)
         cmocka_unit_test(test_live_over_loopback),
         cmocka_unit_test(test_live_two_hosts_over_veth),
         cmocka_unit_test(test_ttl0_stays_on_the_machine),
+        cmocka_unit_test(test_shadowed_lcm_logger_does_not_hang),
     };
     return cmocka_run_group_tests_name("host: live LCM in network namespaces", tests, NULL, NULL);
 }

@@ -95,7 +95,7 @@ static void parse_net(long *qdisc_dropped, long *rcvbuf_errors)
 /* Runs the experiment with the faults in env; 0, or 77 if unavailable. */
 static int run(const char *env, const char *gen_args)
 {
-    const int rc = ht_sh("%s unshare -n bash %s/netns_run.sh loopback %s %s %s", env,
+    const int rc = ht_sh_bounded(HT_NETNS_LIMIT_S, "%s unshare -n bash %s/netns_run.sh loopback %s %s %s", env,
                          HOST_TEST_DIR, HOST_BIN_DIR, ht_dir(), gen_args);
     if (rc == 77) {
         char *t = ht_slurp(ht_path("tc.txt"), NULL);

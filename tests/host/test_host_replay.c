@@ -37,6 +37,18 @@ static void replay(const char *log, const char *json, const char *trace)
                      0);
 }
 
+/* A damaged log: exit status 3 (issue 13: no silent "ok"), the same result
+ * written; 0 with --accept-damage. */
+static void replay_damaged(const char *log, const char *json, const char *trace)
+{
+    assert_int_equal(ht_sh("%s --log %s --out %s --trace %s --quiet 2>/dev/null", HT_HOST_SIM,
+                           ht_path(log), ht_path(json), ht_path(trace)),
+                     3);
+    assert_int_equal(ht_sh("%s --log %s --out %s --trace %s --quiet --accept-damage 2>/dev/null",
+                           HT_HOST_SIM, ht_path(log), ht_path(json), ht_path(trace)),
+                     0);
+}
+
 static void test_generator_deterministic(void **state)
 {
     (void)state;
@@ -138,7 +150,7 @@ static void test_salted_log_gives_the_clean_result(void **state)
     generate("a.lcmlog", CLEAN);
     salted_copy(ht_path("a.lcmlog"), ht_path("s.lcmlog"), 0);
     replay("a.lcmlog", "a.json", "a.csv");
-    replay("s.lcmlog", "s.json", "s.csv");
+    replay_damaged("s.lcmlog", "s.json", "s.csv");
     assert_int_equal(ht_load_result(ht_path("a.json"), &clean), 0);
     assert_int_equal(ht_load_result(ht_path("s.json"), &salted), 0);
     assert_int_equal(salted.n, 2); /* unit 99 never became a unit */
@@ -177,7 +189,7 @@ static void test_log_cut_short_ends_cleanly(void **state)
     (void)state;
     generate("a.lcmlog", CLEAN);
     salted_copy(ht_path("a.lcmlog"), ht_path("cut.lcmlog"), 30000);
-    replay("cut.lcmlog", "cut.json", "cut.csv");
+    replay_damaged("cut.lcmlog", "cut.json", "cut.csv");
     assert_int_equal(ht_load_result(ht_path("cut.json"), &r), 0);
     assert_int_equal(r.n, 2);
     assert_true(r.unit[0].samples > 10000 && r.unit[0].samples < 30000);
