@@ -49,6 +49,14 @@ int sch_logread_open(sch_logread_t *r, const char *path)
     return 0;
 }
 
+void sch_logread_open_mem(sch_logread_t *r, const uint8_t *buf, size_t len)
+{
+    memset(r, 0, sizeof *r);
+    r->fd = -1;
+    r->map = len > 0 ? buf : NULL;
+    r->size = (long long)len;
+}
+
 static int sync_at(const sch_logread_t *r, long long p)
 {
     return p + 4 <= r->size && be32(r->map + p) == SCH_LOG_SYNC;
@@ -145,10 +153,10 @@ double sch_logread_progress(const sch_logread_t *r)
 
 void sch_logread_close(sch_logread_t *r)
 {
-    if (r->map != NULL) {
+    if (r->map != NULL && r->fd >= 0) {
         munmap((void *)r->map, (size_t)r->size);
     }
-    if (r->fd > 0) {
+    if (r->fd >= 0) {
         close(r->fd);
     }
     memset(r, 0, sizeof *r);

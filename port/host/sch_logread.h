@@ -34,7 +34,7 @@ typedef struct {
 } sch_log_damage_t;
 
 typedef struct {
-    int fd;
+    int fd;                  /* -1: a buffer in memory (not mapped) */
     const uint8_t *map;      /* the file, size bytes (NULL if empty) */
     long long size;          /* file size when opened, bytes */
     long long pos;           /* bytes consumed */
@@ -56,6 +56,10 @@ typedef struct {
 /* 0 on success, -1 if the file cannot be opened or is not a regular file
  * (errno set: EISDIR for a directory, EINVAL for another kind of file). */
 int sch_logread_open(sch_logread_t *r, const char *path);
+
+/* The same over len bytes in memory (not copied: they must outlive the
+ * reader); for the fuzzers and tests. */
+void sch_logread_open_mem(sch_logread_t *r, const uint8_t *buf, size_t len);
 
 /* Next event: 1 (fields above valid until the next call), 0 at the end. */
 int sch_logread_next(sch_logread_t *r);

@@ -12,9 +12,9 @@
 
 REL_B := $(BUILD)/reliability
 REL_CPPFLAGS := $(CPPFLAGS_LIB) -Itests/support -Itools/sim -Ifuzz
-REL_FUZZ := intake checkpoint wire
+REL_FUZZ := intake checkpoint wire log
 
-.PHONY: fuzz cppcheck soak
+.PHONY: fuzz fuzz-long cppcheck soak
 
 $(REL_B):
 	mkdir -p $@
@@ -29,6 +29,10 @@ $(REL_B)/replay_checkpoint.o: fuzz/fuzz_checkpoint.c fuzz/fuzz_common.h $(wildca
 $(REL_B)/replay_wire.o: fuzz/fuzz_wire.c fuzz/fuzz_common.h $(LCMGEN_DIR)/.stamp | $(REL_B)
 	$(CC) $(HOST_CPPFLAGS) -Ifuzz $(RELAXED) -D_POSIX_C_SOURCE=200809L $(CFLAGS_COMMON) \
 	    -DFUZZ_REPLAY -DFUZZ_ENTRY=fuzz_wire_one -c $< -o $@
+
+$(REL_B)/replay_log.o: fuzz/fuzz_log.c fuzz/fuzz_common.h $(LCMGEN_DIR)/.stamp | $(REL_B)
+	$(CC) $(HOST_CPPFLAGS) -Ifuzz $(RELAXED) -D_POSIX_C_SOURCE=200809L $(CFLAGS_COMMON) \
+	    -DFUZZ_REPLAY -DFUZZ_ENTRY=fuzz_log_one -c $< -o $@
 
 REL_REPLAY_OBJ := $(patsubst %,$(REL_B)/replay_%.o,$(REL_FUZZ))
 
@@ -72,6 +76,13 @@ $(FUZZ_B)/fuzz_wire: fuzz/fuzz_wire.c fuzz/fuzz_common.h $(FUZZ_LIB_SRC) $(FUZZ_
 	    -Ifuzz -Iport -Iport/host -Ihost_sim -Itools/sim -isystem $(LCMGEN_DIR) $< $(FUZZ_LIB_SRC) \
 	    $(FUZZ_HOST_SRC) $(LCMGEN_C) -llcm -lm -o $@
 
+$(FUZZ_B)/fuzz_log: fuzz/fuzz_log.c fuzz/fuzz_common.h $(FUZZ_LIB_SRC) $(FUZZ_HOST_SRC) \
+                    $(LCMGEN_DIR)/.stamp
+	@mkdir -p $(FUZZ_B)
+	$(FUZZ_CC) $(FUZZ_FLAGS) -std=c99 -D_POSIX_C_SOURCE=200809L -Ilib/include -DSC_REAL_DOUBLE=1 \
+	    -Ifuzz -Iport -Iport/host -Ihost_sim -Itools/sim -isystem $(LCMGEN_DIR) $< $(FUZZ_LIB_SRC) \
+	    $(FUZZ_HOST_SRC) $(LCMGEN_C) -llcm -lm -o $@
+
 # Each harness runs FUZZ_SECONDS on a scratch copy of its committed corpus
 # (new inputs go to build/fuzz/corpus-<h>, never into fuzz/corpus); a crash
 # is saved as build/fuzz/crash-<h>-* and fails the target. Prints the
@@ -94,6 +105,31 @@ fuzz: prereqs
 	done; \
 	echo "fuzz: $$total executions in total"; \
 	[ $$st -eq 0 ] || { echo "fuzz: crash(es), see $(FUZZ_B)/fuzz-*.log and $(FUZZ_B)/crash-*"; exit 1; }
+
+# Each harness for at least FUZZ_LONG_RUNS executions (default 10 million;
+# issue 13), one after the other, on a scratch copy of its corpus; prints
+# the executions, the time and the rate per harness. Hours on this machine:
+# see docs/RELIABILITY.md for the rates measured.
+FUZZ_LONG_RUNS ?= 10000000
+fuzz-long: prereqs
+	@if ! command -v $(FUZZ_CC) >/dev/null 2>&1; then \
+	    echo "make fuzz-long: $(FUZZ_CC) not found (Debian package clang)"; exit 1; fi; \
+	$(MAKE) --no-print-directory $(patsubst %,$(FUZZ_B)/fuzz_%,$(REL_FUZZ)) || exit 1; \
+	st=0; \
+	for h in $(REL_FUZZ); do \
+	    mkdir -p $(FUZZ_B)/corpus-$$h; \
+	    log=$(FUZZ_B)/fuzz-long-$$h.log; \
+	    t0=$$(date +%s); \
+	    $(FUZZ_B)/fuzz_$$h -runs=$(FUZZ_LONG_RUNS) -print_final_stats=1 \
+	        -artifact_prefix=$(FUZZ_B)/crash-$$h- -max_len=8192 -timeout=10 \
+	        $(FUZZ_B)/corpus-$$h fuzz/corpus/$$h >$$log 2>&1 || st=1; \
+	    t1=$$(date +%s); \
+	    n=$$(sed -n 's/^stat::number_of_executed_units: *//p' $$log | tail -1); \
+	    echo "fuzz_$$h: $${n:-0} executions in $$((t1 - t0)) s ($$(( $${n:-0} / (t1 - t0 + 1) )) exec/s), $$(grep -c 'Test unit written' $$log) crash(es)"; \
+	    grep -m1 'runtime error\|ERROR: \|invariant violated' $$log | sed 's/^/    /'; \
+	    [ "$${n:-0}" -ge $(FUZZ_LONG_RUNS) ] || { echo "    fewer than $(FUZZ_LONG_RUNS) executions"; st=1; }; \
+	done; \
+	[ $$st -eq 0 ] || { echo "fuzz-long: failed, see $(FUZZ_B)/fuzz-long-*.log and $(FUZZ_B)/crash-*"; exit 1; }
 
 # ---- cppcheck over lib/ -----------------------------------------------------
 # Errors (any `error` severity finding) fail; warnings/style are listed;

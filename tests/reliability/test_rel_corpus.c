@@ -21,6 +21,7 @@
 int fuzz_intake_one(const uint8_t *data, size_t size);
 int fuzz_checkpoint_one(const uint8_t *data, size_t size);
 int fuzz_wire_one(const uint8_t *data, size_t size);
+int fuzz_log_one(const uint8_t *data, size_t size);
 
 static int g_failures;
 static const char *g_current;
@@ -106,12 +107,19 @@ static void test_fuzz_corpus_wire(void **state)
     assert_true(replay("wire", fuzz_wire_one) > 0);
 }
 
+static void test_fuzz_corpus_log(void **state)
+{
+    (void)state;
+    assert_true(replay("log", fuzz_log_one) > 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_fuzz_corpus_intake),
         cmocka_unit_test(test_fuzz_corpus_checkpoint),
         cmocka_unit_test(test_fuzz_corpus_wire),
+        cmocka_unit_test(test_fuzz_corpus_log),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
