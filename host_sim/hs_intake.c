@@ -2,6 +2,7 @@
 #include <string.h>
 #include "hs_intake.h"
 #include "sch_channels.h"
+#include "sch_text.h"
 #include "selfcal_turntable_t.h"
 #include "selfcal_control_t.h"
 
@@ -29,8 +30,7 @@ static void on_turntable(hs_intake_t *in, const selfcal_turntable_t *m)
     }
     in->have_tt_seq = 1;
     in->last_tt_seq = m->seq;
-    strncpy(in->st.phase, m->phase, sizeof in->st.phase - 1);
-    in->st.phase[sizeof in->st.phase - 1] = 0;
+    (void)sch_utf8_copy(in->st.phase, sizeof in->st.phase, m->phase); /* valid UTF-8, cut whole */
 }
 
 static void on_control(hs_intake_t *in, const selfcal_control_t *m)
