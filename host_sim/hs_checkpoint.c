@@ -30,6 +30,10 @@ typedef struct {
     hs_intake_stats_t st;
     int32_t have_tt_seq, last_tt_seq;
     long too_many_units, unknown_unit, bad_config;
+    /* issue 13: refused configurations per unit_id, evictions, time jumps */
+    hs_refused_t refused[HS_REFUSED_IDS];
+    int32_t n_refused;
+    long refused_other, evicted, time_jumps;
 } ck_head_t;
 
 static size_t unit_stride(void)
@@ -458,6 +462,11 @@ static int restore(hs_ckpt_t *k, size_t len, hs_units_t *units, hs_intake_t *in,
     units->too_many_units = h.too_many_units;
     units->unknown_unit = h.unknown_unit;
     units->bad_config = h.bad_config;
+    units->n_refused = h.n_refused >= 0 && h.n_refused <= HS_REFUSED_IDS ? h.n_refused : 0;
+    memcpy(units->refused, h.refused, sizeof units->refused);
+    units->refused_other = h.refused_other;
+    units->evicted = h.evicted;
+    units->time_jumps = h.time_jumps;
     k->next_utime = h.next_utime;
     k->have_next = 1;
     k->skip = log_path != NULL ? (long)h.delivered : 0;
@@ -581,6 +590,11 @@ int hs_ckpt_save(hs_ckpt_t *k, const hs_units_t *units, const hs_intake_t *in)
     h.too_many_units = units->too_many_units;
     h.unknown_unit = units->unknown_unit;
     h.bad_config = units->bad_config;
+    memcpy(h.refused, units->refused, sizeof h.refused);
+    h.n_refused = units->n_refused;
+    h.refused_other = units->refused_other;
+    h.evicted = units->evicted;
+    h.time_jumps = units->time_jumps;
     len = record_bytes(units->n);
     memset(k->rec, 0, len);
     memcpy(k->rec, &h, sizeof h);

@@ -42,7 +42,7 @@
 #define HS_CKPT_FILE "host_sim.ckpt"
 #define HS_CKPT_TYPE 0x4B435348u      /* "HSCK": the store's record type */
 #define HS_CKPT_MAGIC 0x31504B43u     /* "CKP1": the record's head */
-#define HS_CKPT_VERSION 1u
+#define HS_CKPT_VERSION 2u /* 2: issue 13 counters (refused per unit_id, evictions, time jumps) */
 
 /* What --resume found. */
 typedef enum {
