@@ -117,23 +117,27 @@ static void count_refused(hs_units_t *t, int32_t id)
     }
 }
 
-/* All slots are taken: frees the first configured unit that never had a
- * sample (a config alone, as a foreign sender's, cannot hold a slot
- * against a unit that streams). 0, or -1 if every unit has data. */
-static int evict_idle(hs_units_t *t)
+/* The first configured unit that never had a sample (a configuration
+ * alone, as a foreign sender's, cannot hold a slot against a unit that
+ * streams), or -1 if every unit has data. */
+static int idle_unit(const hs_units_t *t)
 {
     int i;
     for (i = 0; i < t->n; i++) {
-        hs_unit_t *u = &t->unit[i];
+        const hs_unit_t *u = &t->unit[i];
         if (u->imu_msgs == 0 && u->temp_msgs == 0 && !u->ended) {
-            free(u->cal);
-            memmove(u, u + 1, (size_t)(t->n - i - 1) * sizeof *u);
-            t->n--;
-            t->evicted++;
-            return 0;
+            return i;
         }
     }
     return -1;
+}
+
+static void evict(hs_units_t *t, int i)
+{
+    free(t->unit[i].cal);
+    memmove(&t->unit[i], &t->unit[i + 1], (size_t)(t->n - i - 1) * sizeof t->unit[0]);
+    t->n--;
+    t->evicted++;
 }
 
 /* A slot is taken only by a configuration that was accepted: a refused
@@ -151,13 +155,17 @@ void hs_units_config(hs_units_t *t, const selfcal_imu_config_t *m)
         }
         return;
     }
+    if (u == NULL && t->n >= HS_MAX_UNITS && idle_unit(t) < 0) {
+        t->too_many_units++; /* every slot streams: no sc_init spent on it */
+        return;
+    }
     cal = start_calibration(t, &s);
     if (cal == NULL) {
         count_refused(t, m->unit_id);
         return;
     }
     if (u == NULL && t->n >= HS_MAX_UNITS) {
-        (void)evict_idle(t);
+        evict(t, idle_unit(t));
     }
     u = u != NULL ? u : unit_of(t, m->unit_id, 1);
     if (u == NULL) {
