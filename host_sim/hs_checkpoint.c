@@ -6,6 +6,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 #include "hs_checkpoint.h"
+#include "sch_text.h"
 #include "hs_json.h"
 #include "sc_crc.h"
 #include "sch_transport.h"
@@ -649,9 +650,13 @@ void hs_ckpt_after_message(hs_ckpt_t *k, const hs_units_t *units, const hs_intak
 
 void hs_ckpt_report(const hs_ckpt_t *k, FILE *f)
 {
+    /* the report is valid UTF-8 whatever the directory's name (issue 13) */
+    static char path[sizeof k->path], detail[sizeof k->detail];
+    (void)sch_utf8_copy(path, sizeof path, k->path);
+    (void)sch_utf8_copy(detail, sizeof detail, k->detail);
     fprintf(f, "checkpoint %s: %ld saved every %g s of stream (%ld failed), last record %u "
                "at %.1f s\n",
-            k->path, k->saves, k->every_s, k->save_failures, (unsigned)k->last_seq,
+            path, k->saves, k->every_s, k->save_failures, (unsigned)k->last_seq,
             k->last_stream_s);
     if (k->resume == HS_CKPT_RESUMED) {
         fprintf(f, "resumed from record %u at %.1f s of stream (%d unit(s), %ld messages "
@@ -661,7 +666,7 @@ void hs_ckpt_report(const hs_ckpt_t *k, FILE *f)
     } else if (k->resume != HS_CKPT_OFF) {
         fprintf(f, "resume: no usable checkpoint (%s; slots %s/%s%s%s): started from scratch\n",
                 hs_ckpt_resume_name(k->resume), hs_ckpt_slot_name(k->slot[0]),
-                hs_ckpt_slot_name(k->slot[1]), k->detail[0] != 0 ? "; " : "", k->detail);
+                hs_ckpt_slot_name(k->slot[1]), detail[0] != 0 ? "; " : "", detail);
     }
 }
 
