@@ -6,10 +6,12 @@
 #include <sys/stat.h>
 #include <unistd.h>
 #include "hs_checkpoint.h"
+#include "sch_text.h"
 #include "hs_json.h"
 #include "sc_crc.h"
 #include "sch_transport.h"
 #include "sch_channels.h"
+#include "sch_time.h"
 
 #define ERASE_BYTES 4096u
 #define PROG_BYTES 8u
@@ -29,6 +31,10 @@ typedef struct {
     hs_intake_stats_t st;
     int32_t have_tt_seq, last_tt_seq;
     long too_many_units, unknown_unit, bad_config;
+    /* issue 13: refused configurations per unit_id, evictions, time jumps */
+    hs_refused_t refused[HS_REFUSED_IDS];
+    int32_t n_refused;
+    long refused_other, evicted, time_jumps;
 } ck_head_t;
 
 static size_t unit_stride(void)
@@ -457,6 +463,11 @@ static int restore(hs_ckpt_t *k, size_t len, hs_units_t *units, hs_intake_t *in,
     units->too_many_units = h.too_many_units;
     units->unknown_unit = h.unknown_unit;
     units->bad_config = h.bad_config;
+    units->n_refused = h.n_refused >= 0 && h.n_refused <= HS_REFUSED_IDS ? h.n_refused : 0;
+    memcpy(units->refused, h.refused, sizeof units->refused);
+    units->refused_other = h.refused_other;
+    units->evicted = h.evicted;
+    units->time_jumps = h.time_jumps;
     k->next_utime = h.next_utime;
     k->have_next = 1;
     k->skip = log_path != NULL ? (long)h.delivered : 0;
@@ -545,7 +556,7 @@ static int64_t stream_utime(const hs_units_t *t, double *covered_s, int *any)
     for (i = 0; i < t->n; i++) {
         const hs_unit_t *u = &t->unit[i];
         if (u->imu_msgs > 0) {
-            const double d = 1e-6 * (double)(u->last_utime - u->first_utime);
+            const double d = sch_time_seconds(u->last_utime, u->first_utime);
             m = !*any || u->last_utime > m ? u->last_utime : m;
             *covered_s = d > *covered_s ? d : *covered_s;
             *any = 1;
@@ -580,6 +591,11 @@ int hs_ckpt_save(hs_ckpt_t *k, const hs_units_t *units, const hs_intake_t *in)
     h.too_many_units = units->too_many_units;
     h.unknown_unit = units->unknown_unit;
     h.bad_config = units->bad_config;
+    memcpy(h.refused, units->refused, sizeof h.refused);
+    h.n_refused = units->n_refused;
+    h.refused_other = units->refused_other;
+    h.evicted = units->evicted;
+    h.time_jumps = units->time_jumps;
     len = record_bytes(units->n);
     memset(k->rec, 0, len);
     memcpy(k->rec, &h, sizeof h);
@@ -620,14 +636,12 @@ void hs_ckpt_after_message(hs_ckpt_t *k, const hs_units_t *units, const hs_intak
         return;
     }
     if (!k->have_next) {
-        k->next_utime = now + every;
+        k->next_utime = sch_time_add(now, every);
         k->have_next = 1;
         return;
     }
     if (now >= k->next_utime) {
-        while (k->next_utime <= now) {
-            k->next_utime += every;
-        }
+        k->next_utime = sch_time_next_after(k->next_utime, now, every);
         (void)hs_ckpt_save(k, units, in);
     }
 }
@@ -636,9 +650,13 @@ void hs_ckpt_after_message(hs_ckpt_t *k, const hs_units_t *units, const hs_intak
 
 void hs_ckpt_report(const hs_ckpt_t *k, FILE *f)
 {
+    /* the report is valid UTF-8 whatever the directory's name (issue 13) */
+    static char path[sizeof k->path], detail[sizeof k->detail];
+    (void)sch_utf8_copy(path, sizeof path, k->path);
+    (void)sch_utf8_copy(detail, sizeof detail, k->detail);
     fprintf(f, "checkpoint %s: %ld saved every %g s of stream (%ld failed), last record %u "
                "at %.1f s\n",
-            k->path, k->saves, k->every_s, k->save_failures, (unsigned)k->last_seq,
+            path, k->saves, k->every_s, k->save_failures, (unsigned)k->last_seq,
             k->last_stream_s);
     if (k->resume == HS_CKPT_RESUMED) {
         fprintf(f, "resumed from record %u at %.1f s of stream (%d unit(s), %ld messages "
@@ -648,7 +666,7 @@ void hs_ckpt_report(const hs_ckpt_t *k, FILE *f)
     } else if (k->resume != HS_CKPT_OFF) {
         fprintf(f, "resume: no usable checkpoint (%s; slots %s/%s%s%s): started from scratch\n",
                 hs_ckpt_resume_name(k->resume), hs_ckpt_slot_name(k->slot[0]),
-                hs_ckpt_slot_name(k->slot[1]), k->detail[0] != 0 ? "; " : "", k->detail);
+                hs_ckpt_slot_name(k->slot[1]), detail[0] != 0 ? "; " : "", detail);
     }
 }
 

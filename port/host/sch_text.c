@@ -5,6 +5,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include "sch_text.h"
 
 int sch_text_number(const char *s, double *out)
@@ -73,13 +76,45 @@ int sch_text_words(char *s, char **w, int max)
     }
 }
 
+FILE *sch_text_open_regular(const char *path)
+{
+    struct stat st;
+    FILE *f;
+    int e;
+    const int fd = open(path, O_RDONLY | O_NONBLOCK);
+    if (fd < 0) {
+        return NULL;
+    }
+    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+        e = S_ISDIR(st.st_mode) ? EISDIR : EINVAL;
+        close(fd);
+        errno = e;
+        return NULL;
+    }
+    if (fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) & ~O_NONBLOCK) != 0 ||
+        (f = fdopen(fd, "r")) == NULL) {
+        e = errno;
+        close(fd);
+        errno = e;
+        return NULL;
+    }
+    return f;
+}
+
+static const char *open_why(int e)
+{
+    return e == EISDIR ? "a directory, not a regular file"
+           : e == EINVAL ? "not a regular file (a device, pipe or socket)"
+                         : strerror(e);
+}
+
 char *sch_text_slurp(const char *path, size_t max_bytes, char *err, size_t n)
 {
-    FILE *f = fopen(path, "rb");
+    FILE *f = sch_text_open_regular(path);
     char *buf = NULL;
     size_t len = 0, cap = 0;
     if (f == NULL) {
-        snprintf(err, n, "%s: cannot open: %s", path, strerror(errno));
+        snprintf(err, n, "%s: cannot open: %s", path, open_why(errno));
         return NULL;
     }
     for (;;) {
@@ -103,8 +138,14 @@ char *sch_text_slurp(const char *path, size_t max_bytes, char *err, size_t n)
             break;
         }
         if (feof(f)) {
-            if (memchr(buf, 0, len) != NULL) {
-                snprintf(err, n, "%s: a NUL byte: not a text file", path);
+            const char *z = memchr(buf, 0, len);
+            if (z != NULL) {
+                const char *p;
+                int line = 1;
+                for (p = buf; p < z; p++) {
+                    line += *p == '\n';
+                }
+                snprintf(err, n, "%s:%d: a NUL byte: not a text file", path, line);
                 break;
             }
             buf[len] = 0;
@@ -115,4 +156,67 @@ char *sch_text_slurp(const char *path, size_t max_bytes, char *err, size_t n)
     free(buf);
     fclose(f);
     return NULL;
+}
+
+int sch_utf8_char(const unsigned char *s, size_t n)
+{
+    const unsigned c = s[0];
+    unsigned lo = 0x80, hi = 0xBF;
+    int len, i;
+    if (n == 0) {
+        return 0;
+    }
+    if (c < 0x80) {
+        return 1;
+    }
+    if (c >= 0xC2 && c <= 0xDF) {
+        len = 2;
+    } else if (c >= 0xE0 && c <= 0xEF) {
+        len = 3;
+        lo = c == 0xE0 ? 0xA0 : 0x80; /* no overlong form */
+        hi = c == 0xED ? 0x9F : 0xBF; /* no surrogate */
+    } else if (c >= 0xF0 && c <= 0xF4) {
+        len = 4;
+        lo = c == 0xF0 ? 0x90 : 0x80;
+        hi = c == 0xF4 ? 0x8F : 0xBF; /* at most U+10FFFF */
+    } else {
+        return 0;
+    }
+    if ((size_t)len > n || s[1] < lo || s[1] > hi) {
+        return 0;
+    }
+    for (i = 2; i < len; i++) {
+        if (s[i] < 0x80 || s[i] > 0xBF) {
+            return 0;
+        }
+    }
+    return len;
+}
+
+int sch_utf8_copy(char *dst, size_t cap, const char *src)
+{
+    static const char repl[] = "\xEF\xBF\xBD";
+    const unsigned char *s = (const unsigned char *)src;
+    size_t n = strlen(src), i = 0, o = 0;
+    int bad = 0;
+    while (i < n) {
+        int len = sch_utf8_char(s + i, n - i);
+        const char *from = (const char *)s + i;
+        size_t take = (size_t)len;
+        if (len == 0 || s[i] < 0x20 || s[i] == 0x7F) {
+            from = repl;
+            take = 3;
+            len = 1;
+            bad++;
+        }
+        if (o + take > cap - 1) {
+            bad++;
+            break;
+        }
+        memcpy(dst + o, from, take);
+        o += take;
+        i += (size_t)len;
+    }
+    dst[o] = 0;
+    return bad;
 }

@@ -73,7 +73,11 @@ sch_transport_t *sch_open_log(const char *path, int write, char *err, size_t err
     } else {
         t->mode = SCH_LOG_READ;
         if (sch_logread_open(&t->rlog, path) != 0) {
-            snprintf(err, errlen, "cannot open log file '%s': %s", path, strerror(errno));
+            const int e = errno;
+            snprintf(err, errlen, "cannot open log file '%s': %s", path,
+                     e == EISDIR ? "a directory, not a log file"
+                     : e == EINVAL ? "not a regular file (a device, pipe or socket)"
+                                   : strerror(e));
             free(t);
             return NULL;
         }
@@ -173,6 +177,8 @@ void sch_stats(const sch_transport_t *t, sch_transport_stats_t *out)
         out->resyncs = t->rlog.resyncs;
         out->skipped_bytes = t->rlog.skipped_bytes;
         out->truncated = t->rlog.truncated;
+        out->n_damage = t->rlog.n_damage;
+        memcpy(out->damage, t->rlog.damage, sizeof out->damage);
     }
 }
 

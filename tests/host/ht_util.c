@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 #include "ht_util.h"
+#include "ht_strict_json.h"
 
 static char g_dir[256];
 
@@ -63,6 +64,32 @@ int ht_sh(const char *fmt, ...)
         return -1;
     }
     return WEXITSTATUS(st);
+}
+
+int ht_sh_bounded(int seconds, const char *fmt, ...)
+{
+    char cmd[3000], q[3900];
+    va_list ap;
+    size_t i, o = 0;
+    int rc;
+    va_start(ap, fmt);
+    vsnprintf(cmd, sizeof cmd, fmt, ap);
+    va_end(ap);
+    /* sh -c '...': the command may start with VAR=value words */
+    for (i = 0; cmd[i] != 0 && o + 5 < sizeof q; i++) {
+        if (cmd[i] == '\'') {
+            memcpy(q + o, "'\\''", 4);
+            o += 4;
+        } else {
+            q[o++] = cmd[i];
+        }
+    }
+    q[o] = 0;
+    rc = ht_sh("timeout -s KILL %d sh -c '%s'", seconds, q);
+    if (rc == 137 || rc == 124) {
+        printf("    FAILED: ran past its limit of %d s and was killed: %s\n", seconds, cmd);
+    }
+    return rc;
 }
 
 char *ht_slurp(const char *path, size_t *len)
@@ -137,12 +164,20 @@ static int load_unit(const hj_t *u, ht_unit_t *out)
 
 int ht_load_result(const char *path, ht_result_t *r)
 {
-    char *text = ht_slurp(path, NULL);
+    size_t len = 0;
+    char *text = ht_slurp(path, &len);
     const hj_t *units;
+    char why[256];
     int i;
     memset(r, 0, sizeof *r);
     if (text == NULL) {
         printf("    no result file %s\n", path);
+        return -1;
+    }
+    /* every result file the tests read is checked strictly first (issue 13) */
+    if (ht_json_strict(text, len, why, sizeof why) != 0) {
+        printf("    %s: not strict RFC 8259 JSON / UTF-8: %s\n", path, why);
+        free(text);
         return -1;
     }
     r->doc = hj_parse(text);

@@ -7,6 +7,12 @@
 
 /* Default pace of live output: the default 37-minute plan in about 37 s. */
 #define GEN_DEFAULT_SPEED 60.0
+/* The ranges of the options (docs/HOST.md) */
+#define GEN_SPEED_MAX 1e6
+#define GEN_DURATION_MAX_S 1e6          /* 11.6 days */
+#define GEN_SEGMENT_MAX_S 1e5
+#define GEN_UTIME0_MAX 4102444800000000.0 /* 2100-01-01 */
+#define GEN_NAME_MAX 4095
 
 void gen_opts_default(gen_opts_t *o)
 {
@@ -144,6 +150,47 @@ void gen_opts_usage(FILE *f)
         "turntable_t, the truth as params_t on SELFCAL_TRUTH, control_t \"end\" at the end.\n"
         "Numbers in [min, max] are the ranges the options accept.\n");
     sch_opts_usage(f, tabs, 21);
+}
+
+/* Every option has a range (issue 13): a value outside it is refused, so
+ * that no product of them (samples = duration x rate, a period in us) can
+ * overflow or make a run without end. */
+static int check_ranges(const gen_opts_t *o, char *err, size_t n)
+{
+    const struct {
+        const char *opt;
+        double v, lo, hi;
+        const char *unit;
+    } k[] = {
+        {"--speed", o->speed, 0.0, GEN_SPEED_MAX, "x real time"},
+        {"--duration", o->plan.duration, 0.0, GEN_DURATION_MAX_S, "s (0: the plan's own)"},
+        {"--rate", o->plan.rate_deg_s, -300.0, 300.0, "deg/s"},
+        {"--t-initial", o->plan.t_initial, 0.0, GEN_SEGMENT_MAX_S, "s"},
+        {"--t-pause", o->plan.t_pause, 0.0, GEN_SEGMENT_MAX_S, "s"},
+        {"--t-rotate", o->plan.t_rotate, 0.0, GEN_SEGMENT_MAX_S, "s"},
+        {"--t-remount", o->plan.t_remount, 0.0, GEN_SEGMENT_MAX_S, "s"},
+        {"--t-reorient", o->plan.t_reorient, 0.0, GEN_SEGMENT_MAX_S, "s"},
+        {"--blocks", (double)o->plan.blocks, 0.0, 100.0, "(0: the plan's own)"},
+        {"--gyro-bi", o->gyro_bi_degh, 0.0, 1000.0, "deg/h"},
+        {"--acc-bi", o->acc_bi_mg, 0.0, 1000.0, "mg"},
+        {"--utime0", (double)o->utime0, 0.0, GEN_UTIME0_MAX, "us"},
+    };
+    size_t i;
+    const char *names[] = {o->log_path, o->url, o->truth_path, o->write_truth_path};
+    for (i = 0; i < sizeof k / sizeof k[0]; i++) {
+        if (!(k[i].v >= k[i].lo && k[i].v <= k[i].hi)) {
+            snprintf(err, n, "%s: %g to %g %s, not %g", k[i].opt, k[i].lo, k[i].hi, k[i].unit,
+                     k[i].v);
+            return -1;
+        }
+    }
+    for (i = 0; i < sizeof names / sizeof names[0]; i++) {
+        if (names[i] != NULL && (names[i][0] == 0 || strlen(names[i]) > GEN_NAME_MAX)) {
+            snprintf(err, n, "a file name or URL of 1 to %d bytes", GEN_NAME_MAX);
+            return -1;
+        }
+    }
+    return 0;
 }
 
 int gen_opts_parse(int argc, char **argv, gen_opts_t *o, char *err, size_t n)
