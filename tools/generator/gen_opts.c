@@ -10,9 +10,7 @@
 /* The ranges of the options (docs/HOST.md) */
 #define GEN_SPEED_MAX 1e6
 #define GEN_DURATION_MAX_S 1e6          /* 11.6 days */
-#define GEN_SEGMENT_MAX_S 1e5
 #define GEN_UTIME0_MAX 4102444800000000.0 /* 2100-01-01 */
-#define GEN_NAME_MAX 4095
 
 void gen_opts_default(gen_opts_t *o)
 {
@@ -75,7 +73,7 @@ static void table(gen_opts_t *o, sch_opt_t t[GEN_N_OPTS])
          "live LCM (default URL: $LCM_DEFAULT_URL or LCM's default)"), .seen = &o->live},
         {SCH_OPT("--log", SCH_OPT_STRING, 1, PATH_CHARS, &o->log_path, "FILE",
          "write an LCM log file (lcm-logger format), deterministic")},
-        {SCH_OPT("--speed", SCH_OPT_REAL, 0, 1e6, &o->speed, "X",
+        {SCH_OPT("--speed", SCH_OPT_REAL, 0, GEN_SPEED_MAX, &o->speed, "X",
          "live: X times real time (default 60; 0: as fast as possible)")},
         {SCH_OPT("--grade", SCH_OPT_CALL, 0, 0, &o->grade, "nav|mems",
          "truth drawn from this grade's a priori sigmas (default nav)"), .fn = sch_opts_grade},
@@ -94,7 +92,7 @@ static void table(gen_opts_t *o, sch_opt_t t[GEN_N_OPTS])
         {SCH_OPT("--table", SCH_OPT_CHOICE, 0, 0, &o->plan.table_axes, "T",
          "custom plan: one-axis (re-mounts) | two-axis (--t-reorient S)"),
          .choices = "one-axis|two-axis", .values = axes},
-        {SCH_OPT("--duration", SCH_OPT_REAL, 0, 1e7, &o->plan.duration, "S",
+        {SCH_OPT("--duration", SCH_OPT_REAL, 0, GEN_DURATION_MAX_S, &o->plan.duration, "S",
          "scale the plan to S seconds (0: its natural length)")},
         {SCH_OPT("--rate", SCH_OPT_REAL, 0.01, 1000, &o->plan.rate_deg_s, "DEG_S",
          "rotation rate (default 10 deg/s)")},
@@ -123,7 +121,7 @@ static void table(gen_opts_t *o, sch_opt_t t[GEN_N_OPTS])
         {SCH_OPT("--acc-bi", SCH_OPT_REAL, 0, 1e3, &o->acc_bi_mg, "MG",
          "accelerometer bias instability (Gauss-Markov, 600 s; default 0)")},
         {SCH_OPT("--ideal", SCH_OPT_SET, 0, 0, &o->ideal, NULL, "no noise and (almost) no quantisation")},
-        {SCH_OPT("--utime0", SCH_OPT_I64, 0, 9.2e18, &o->utime0, "US",
+        {SCH_OPT("--utime0", SCH_OPT_I64, 0, GEN_UTIME0_MAX, &o->utime0, "US",
          "utime of the start (default 0 for logs, now when live)"), .seen = &o->have_utime0},
         {SCH_OPT("--truth", SCH_OPT_STRING, 1, PATH_CHARS, &o->truth_path, "FILE",
          "sensor errors from FILE instead of drawn by seed: host_sim's\n"
@@ -152,46 +150,6 @@ void gen_opts_usage(FILE *f)
     sch_opts_usage(f, tabs, 21);
 }
 
-/* Every option has a range (issue 13): a value outside it is refused, so
- * that no product of them (samples = duration x rate, a period in us) can
- * overflow or make a run without end. */
-static int check_ranges(const gen_opts_t *o, char *err, size_t n)
-{
-    const struct {
-        const char *opt;
-        double v, lo, hi;
-        const char *unit;
-    } k[] = {
-        {"--speed", o->speed, 0.0, GEN_SPEED_MAX, "x real time"},
-        {"--duration", o->plan.duration, 0.0, GEN_DURATION_MAX_S, "s (0: the plan's own)"},
-        {"--rate", o->plan.rate_deg_s, -300.0, 300.0, "deg/s"},
-        {"--t-initial", o->plan.t_initial, 0.0, GEN_SEGMENT_MAX_S, "s"},
-        {"--t-pause", o->plan.t_pause, 0.0, GEN_SEGMENT_MAX_S, "s"},
-        {"--t-rotate", o->plan.t_rotate, 0.0, GEN_SEGMENT_MAX_S, "s"},
-        {"--t-remount", o->plan.t_remount, 0.0, GEN_SEGMENT_MAX_S, "s"},
-        {"--t-reorient", o->plan.t_reorient, 0.0, GEN_SEGMENT_MAX_S, "s"},
-        {"--blocks", (double)o->plan.blocks, 0.0, 100.0, "(0: the plan's own)"},
-        {"--gyro-bi", o->gyro_bi_degh, 0.0, 1000.0, "deg/h"},
-        {"--acc-bi", o->acc_bi_mg, 0.0, 1000.0, "mg"},
-        {"--utime0", (double)o->utime0, 0.0, GEN_UTIME0_MAX, "us"},
-    };
-    size_t i;
-    const char *names[] = {o->log_path, o->url, o->truth_path, o->write_truth_path};
-    for (i = 0; i < sizeof k / sizeof k[0]; i++) {
-        if (!(k[i].v >= k[i].lo && k[i].v <= k[i].hi)) {
-            snprintf(err, n, "%s: %g to %g %s, not %g", k[i].opt, k[i].lo, k[i].hi, k[i].unit,
-                     k[i].v);
-            return -1;
-        }
-    }
-    for (i = 0; i < sizeof names / sizeof names[0]; i++) {
-        if (names[i] != NULL && (names[i][0] == 0 || strlen(names[i]) > GEN_NAME_MAX)) {
-            snprintf(err, n, "a file name or URL of 1 to %d bytes", GEN_NAME_MAX);
-            return -1;
-        }
-    }
-    return 0;
-}
 
 int gen_opts_parse(int argc, char **argv, gen_opts_t *o, char *err, size_t n)
 {
