@@ -50,6 +50,10 @@
 #define SC_FILTER_PERIOD_MAX_US 10000000
 #define SC_SIGMA0_MAX SC_R(1e7)
 #define SC_P0_MAX SC_R(1e7)
+/* ... and a priori scale and misalignment values whose I + Gamma and
+ * I + Theta have a determinant of at least this (invertible, and no
+ * sensor off by more than a factor of about 4). */
+#define SC_SCALE_DET_MIN SC_R(0.25)
 
 /* Default a priori sigmas of the frame states (sc_config_default), mrad:
  * levelling leaves a tilt of about bias / g, so the tilt's is well above
@@ -63,6 +67,16 @@
  * so it bounds that call's work (each bridged sample costs one sample). */
 #ifndef SC_MAX_BRIDGE
 #define SC_MAX_BRIDGE 50
+#endif
+
+/* Time jumps (sc_intake.h): a time stamp more than SC_TIME_JUMP_US off the
+ * sequence's time is not trusted; SC_TIME_REBASE_SAMPLES consistent ones
+ * in a row are a new time base. */
+#ifndef SC_TIME_JUMP_US
+#define SC_TIME_JUMP_US INT64_C(1000000)
+#endif
+#ifndef SC_TIME_REBASE_SAMPLES
+#define SC_TIME_REBASE_SAMPLES 8
 #endif
 
 /* Plausibility limits in counts per sample (sc_intake.c) are clamped below

@@ -34,14 +34,16 @@
 #include "sc_calib.h"
 
 typedef struct {
-    int64_t last_utime_us;           /* the last good sample */
-    int64_t t0_us;                   /* the first good sample */
+    int64_t last_utime_us;           /* the last good sample's time (the
+                                        sequence's time after a jump) */
+    int64_t jump_utime_us;           /* the last time stamp that jumped */
     int32_t last_seq;
     int32_t rej_since_good;          /* rejected samples since the last good one */
     int32_t last_dth[3], last_dv[3]; /* last good sample, for bridging */
     int32_t nominal_dt_us;           /* 1 / sample_rate_hz */
     int32_t max_dth_counts, max_dv_counts; /* plausibility limits per sample */
     bool have_last;                  /* last_* hold a good sample */
+    uint8_t jump_run;                /* consecutive consistent jumps */
 } sc_intake_t;
 
 /* What the orchestrator must do with an accepted sample (the bridging

@@ -107,15 +107,17 @@ sc_status_t sc_push_imu(sc_calib_t *cal, int64_t utime_us, int32_t seq,
     } else {
         /* no gap */
     }
+    /* from here on the sample's time is the intake's (the sequence's time
+     * if the time stamp jumped) */
     if (c->phase == SC_PHASE_WAIT_STATIC) {
-        wait_static(c, dtheta_counts, dv_counts, utime_us);
+        wait_static(c, dtheta_counts, dv_counts, c->in.last_utime_us);
         return SC_OK;
     }
     if (sc_interval_integrate(c, dtheta_counts, dv_counts, v.dt_us) != SC_OK) {
         sc_interval_realign(c);
         return SC_OK;
     }
-    sc_interval_maybe_close(c, utime_us);
+    sc_interval_maybe_close(c, c->in.last_utime_us);
     return SC_OK;
 }
 

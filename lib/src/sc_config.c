@@ -70,16 +70,34 @@ static const real_range_t k_ranges[] = {
     RANGE(max_accel, OPEN_LO | OPEN_HI, 0.0, 1e5),
 };
 
-static int in_range(sc_real_t x, unsigned open, sc_real_t lo, sc_real_t hi)
+SC_COLD static int in_range(sc_real_t x, unsigned open, sc_real_t lo, sc_real_t hi)
 {
     const int lo_ok = (open & OPEN_LO) != 0u ? x > lo : x >= lo;
     const int hi_ok = (open & OPEN_HI) != 0u ? x < hi : x <= hi;
     return sc_isfinite(x) && lo_ok && hi_ok;
 }
 
-static int int_in(int32_t v, int32_t lo, int32_t hi)
+SC_COLD static int int_in(int32_t v, int32_t lo, int32_t hi)
 {
     return v >= lo && v <= hi;
+}
+
+/* The a priori scale and misalignment values give an invertible
+ * compensation: det(I + Gamma) (lower triangular) and det(I + Theta) at
+ * least SC_SCALE_DET_MIN (no real sensor is off by a factor of 4). */
+SC_COLD static int scales_usable(const sc_real_t p0[SC_N_STATES])
+{
+    const sc_real_t ppm = sc_state_info(SC_X_ACC_GAMMA)->si_per_unit;
+    const sc_real_t *const a = &p0[SC_X_ACC_GAMMA], *const g = &p0[SC_X_GYRO_THETA];
+    sc_real_t m[9], det_a, det_g;
+    int i;
+    det_a = (SC_R(1.0) + a[0] * ppm) * (SC_R(1.0) + a[2] * ppm) * (SC_R(1.0) + a[5] * ppm);
+    for (i = 0; i < 9; i++) {
+        m[i] = g[i] * ppm + ((i % 4) == 0 ? SC_R(1.0) : SC_R(0.0));
+    }
+    det_g = m[0] * (m[4] * m[8] - m[5] * m[7]) - m[1] * (m[3] * m[8] - m[5] * m[6])
+            + m[2] * (m[3] * m[7] - m[4] * m[6]);
+    return sc_fabs(det_a) >= SC_SCALE_DET_MIN && sc_fabs(det_g) >= SC_SCALE_DET_MIN;
 }
 
 SC_COLD sc_status_t sc_config_check(const sc_config_t *cfg)
@@ -111,6 +129,9 @@ SC_COLD sc_status_t sc_config_check(const sc_config_t *cfg)
             return SC_E_ARG;
         }
     }
+    if (!scales_usable(cfg->p0)) {
+        return SC_E_ARG;
+    }
     /* the stream's temperature LSB (imu_config_t) is the one that counts */
     tc = cfg->thermal;
     tc.lsb_c = cfg->temp_lsb_c;
@@ -118,7 +139,7 @@ SC_COLD sc_status_t sc_config_check(const sc_config_t *cfg)
 }
 
 /* Which group a parameter state belongs to (bit of SC_GROUP_*). */
-static uint32_t group_of(int k)
+SC_COLD static uint32_t group_of(int k)
 {
     if (k < SC_X_ACC_GAMMA) { return SC_GROUP_ACC_BIAS; }
     if (k < SC_X_GYRO_BIAS) { return SC_GROUP_ACC_GAMMA; }

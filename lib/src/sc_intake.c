@@ -85,13 +85,38 @@ static int32_t sample_period(const sc_intake_t *in, sc_counters_t *cnt, int64_t 
     return (int32_t)d;
 }
 
+/* A time stamp that disagrees with the sequence number by more than
+ * SC_TIME_JUMP_US (either way) is a jump: the sample is accepted on the
+ * sequence's time (the last good time plus its nominal periods), counted as
+ * a time anomaly, and remembered; SC_TIME_REBASE_SAMPLES consecutive jumps
+ * consistent with each other are a new time base, which is then taken. */
+SC_COLD static int64_t jump(sc_intake_t *in, sc_counters_t *cnt, int64_t utime_us, int32_t dseq)
+{
+    const int64_t expect = (int64_t)dseq * in->nominal_dt_us;
+    const int64_t from_prev = sc_time_diff_us(utime_us, in->jump_utime_us);
+    cnt->time_anomalies++;
+    if (in->jump_run > 0u && from_prev >= expect - in->nominal_dt_us / 2
+        && from_prev <= expect + in->nominal_dt_us / 2) {
+        in->jump_run++;
+    } else {
+        in->jump_run = 1u;
+    }
+    in->jump_utime_us = utime_us;
+    if (in->jump_run >= (uint8_t)SC_TIME_REBASE_SAMPLES) {
+        in->jump_run = 0u;
+        return utime_us; /* a new time base */
+    }
+    return in->last_utime_us + expect; /* the sequence's time */
+}
+
 sc_status_t sc_intake_check(sc_intake_t *in, const sc_config_t *cfg, sc_counters_t *cnt,
                             int64_t utime_us, int32_t seq,
                             const int32_t dth[3], const int32_t dv[3], uint32_t status,
                             sc_intake_verdict_t *v)
 {
+    int64_t step = 0, t_us = utime_us;
     int32_t dseq = 1;
-    int i;
+    int jumped = 0, i;
     v->first = 0;
     v->bridge_n = 0;
     v->restart = 0;
@@ -103,7 +128,10 @@ sc_status_t sc_intake_check(sc_intake_t *in, const sc_config_t *cfg, sc_counters
             cnt->rej_duplicate++;
             return SC_E_REJECTED;
         }
-        if (dseq < 0 || utime_us <= in->last_utime_us) {
+        step = sc_time_diff_us(utime_us, in->last_utime_us);
+        jumped = dseq > 0 && (step < -SC_TIME_JUMP_US
+                              || step > (int64_t)dseq * in->nominal_dt_us + SC_TIME_JUMP_US);
+        if (dseq < 0 || (step <= 0 && !jumped)) {
             cnt->rej_order++;
             if (dseq > 0) {
                 in->rej_since_good++; /* its slot is rejected, not lost */
@@ -124,17 +152,21 @@ sc_status_t sc_intake_check(sc_intake_t *in, const sc_config_t *cfg, sc_counters
     v->prev_utime_us = in->last_utime_us;
     if (!in->have_last) {
         in->have_last = true;
-        in->t0_us = utime_us;
         v->first = 1; /* its period is unknown: it only starts the clock */
     } else {
-        const int64_t step = sc_time_diff_us(utime_us, in->last_utime_us); /* > 0 */
+        if (jumped) {
+            t_us = jump(in, cnt, utime_us, dseq);
+            step = (int64_t)dseq * in->nominal_dt_us;
+        } else {
+            in->jump_run = 0u;
+        }
         if (dseq > 1) {
             gap(in, cfg, cnt, dth, dv, step, dseq, v);
         }
         v->dt_us = sample_period(in, cnt, step, dseq);
     }
     in->last_seq = seq;
-    in->last_utime_us = utime_us;
+    in->last_utime_us = t_us;
     in->rej_since_good = 0;
     for (i = 0; i < 3; i++) {
         in->last_dth[i] = dth[i];

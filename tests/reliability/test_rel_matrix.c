@@ -199,7 +199,9 @@ static void test_A06_utime_backward_is_rejected(void **state)
 }
 
 /* utime jumps 5 s forward with seq + 1: the sample is used with the nominal
- * period, counted as a time anomaly; the stream continues on the new clock. */
+ * period at the sequence's time, counted as a time anomaly; after
+ * SC_TIME_REBASE_SAMPLES samples agree on the new clock it is the time base
+ * (each of them counted), and the stream continues on it. */
 static void test_A07_time_jump_forward_uses_nominal_dt(void **state)
 {
     double d0;
@@ -208,7 +210,8 @@ static void test_A07_time_jump_forward_uses_nominal_dt(void **state)
     d0 = (double)sc_inspect(&A.c)->duration_s;
     A.t += 5000000;
     api_run(100);
-    assert_int_equal(api_cnt()->time_anomalies, 1);
+    assert_int_equal(api_cnt()->time_anomalies, SC_TIME_REBASE_SAMPLES);
+    assert_int_equal(api_cnt()->rej_order, 0);
     assert_int_equal(api_cnt()->lost, 0);
     assert_int_equal(api_cnt()->realignments, 0);
     /* 100 samples integrated over 1 s, not 6 s */
@@ -406,6 +409,164 @@ static void test_A16_temperature_time_backward_is_rejected(void **state)
     assert_int_equal(sc_get_result(&A.c, &r), SC_OK);
     assert_int_equal(r.thermal.rej_time, 2);
     assert_healthy(&A.c);
+}
+
+/* ------------------------------------- rows H: hostile input, round two */
+
+/* A time stamp at INT64_MIN + 10, then one at INT64_MAX (seq + 1 each),
+ * in a running filter: no signed overflow (UBSan in SAN=1), both taken at
+ * the sequence's time and counted; the stream goes on at its own time and
+ * nothing after them is rejected as out of order. */
+static void test_H01_extreme_time_stamps_are_counted_jumps(void **state)
+{
+    (void)state;
+    api_running();
+    A.seq++;
+    assert_int_equal(api_push(INT64_MIN + 10, A.seq, A.th, A.dv, 0u), SC_OK);
+    A.seq++;
+    assert_int_equal(api_push(INT64_MAX, A.seq, A.th, A.dv, 0u), SC_OK);
+    A.t += 20000;
+    api_run(300);
+    assert_int_equal(api_cnt()->time_anomalies, 2);
+    assert_int_equal(api_cnt()->rej_order, 0);
+    assert_int_equal(api_cnt()->realignments, 0);
+    assert_int_equal(api_cnt()->lost, 0);
+    assert_healthy(&A.c);
+}
+
+/* One time stamp with a flipped high bit (+2^62), the others right: one
+ * counted anomaly, every later sample used. */
+static void test_H02_one_flipped_time_bit_is_one_anomaly(void **state)
+{
+    (void)state;
+    api_running();
+    A.seq++;
+    A.t += 10000;
+    assert_int_equal(api_push(A.t + (INT64_C(1) << 62), A.seq, A.th, A.dv, 0u), SC_OK);
+    api_run(300);
+    assert_int_equal(api_cnt()->time_anomalies, 1);
+    assert_int_equal(api_cnt()->rej_order, 0);
+    assert_int_equal(api_cnt()->realignments, 0);
+    assert_healthy(&A.c);
+}
+
+/* A checkpoint whose CRC is right but whose contents the library could not
+ * be in is refused with SC_E_FORMAT, for each way the configuration or what
+ * is derived from it can be impossible; the intact one loads. */
+typedef void (*ck_mut_t)(sc_instance_t *c);
+static void mut_bridge(sc_instance_t *c) { c->cfg.max_bridge = INT32_MAX; }
+static void mut_rate(sc_instance_t *c) { c->cfg.sample_rate_hz = 0; }
+static void mut_period(sc_instance_t *c) { c->cfg.filter_period_us = 0; }
+static void mut_gate(sc_instance_t *c) { c->cfg.gate_chi2 = (sc_real_t)NAN; }
+static void mut_sigma(sc_instance_t *c) { c->cfg.sigma0[SC_X_ACC_GAMMA] = -1; }
+static void mut_noise(sc_instance_t *c) { c->cfg.gyro_arw = (sc_real_t)NAN; }
+static void mut_nominal(sc_instance_t *c) { c->in.nominal_dt_us = 0; }
+static void mut_limit(sc_instance_t *c) { c->in.max_dth_counts = INT32_MAX; }
+static void mut_block(sc_instance_t *c) { c->rest.cfg.block_len = 0; }
+static void mut_gap(sc_instance_t *c) { c->thermal.k.gap_us = INT32_MAX; }
+static void test_H03_impossible_checkpoint_contents_are_refused(void **state)
+{
+    static const ck_mut_t muts[] = {mut_bridge, mut_rate, mut_period, mut_gate, mut_sigma,
+                                    mut_noise, mut_nominal, mut_limit, mut_block, mut_gap};
+    static uint8_t buf[sizeof(sc_calib_t) + 64];
+    static sc_calib_t saved, victim;
+    size_t len = 0, k;
+    (void)state;
+    api_running();
+    saved = A.c;
+    assert_int_equal(sc_checkpoint_save(&saved, buf, sizeof buf, &len), SC_OK);
+    assert_int_equal(sc_checkpoint_load(&victim, buf, len), SC_OK);
+    for (k = 0; k < sizeof muts / sizeof muts[0]; k++) {
+        saved = A.c;
+        muts[k](sc_inspect_mut(&saved));
+        assert_int_equal(sc_checkpoint_save(&saved, buf, sizeof buf, &len), SC_OK); /* CRC right */
+        memset(&victim, 0x5A, sizeof victim);
+        assert_int_equal(sc_checkpoint_load(&victim, buf, len), SC_E_FORMAT);
+        assert_int_equal(((uint8_t *)&victim)[17], 0x5A); /* untouched */
+    }
+}
+
+/* sc_init refuses every configuration the filter could not run with, and
+ * sc_config_check says the same. */
+typedef void (*cfg_mut_t)(sc_config_t *c);
+static void c_arw(sc_config_t *c) { c->gyro_arw = (sc_real_t)NAN; }
+static void c_vrw(sc_config_t *c) { c->acc_vrw = (sc_real_t)INFINITY; }
+static void c_gate(sc_config_t *c) { c->gate_chi2 = (sc_real_t)INFINITY; }
+static void c_period(sc_config_t *c) { c->filter_period_us = INT32_MAX; }
+static void c_p0(sc_config_t *c) { c->p0[SC_X_GYRO_BIAS] = (sc_real_t)1e30; }
+static void c_tref(sc_config_t *c) { c->t_ref_c = (sc_real_t)1e30; }
+static void c_sig_neg(sc_config_t *c) { c->sigma0[SC_X_ACC_GAMMA] = -1; }
+static void c_sig_big(sc_config_t *c) { c->sigma0[SC_X_ACC_BIAS] = (sc_real_t)1e30; }
+static void c_bridge(sc_config_t *c) { c->max_bridge = INT32_MAX; }
+static void c_groups(sc_config_t *c) { c->groups = 0x80000000u; }
+static void c_gc(sc_config_t *c) { c->gyrocompass = 2; }
+static void c_lo(sc_config_t *c) { c->dtheta_lsb_lo = (sc_real_t)NAN; }
+static void c_lsb(sc_config_t *c) { c->dv_lsb = (sc_real_t)INFINITY; }
+static void c_sing(sc_config_t *c) { c->p0[SC_X_ACC_GAMMA] = (sc_real_t)-1e6; } /* scale -1 */
+static void test_H04_unusable_configurations_are_refused(void **state)
+{
+    static const cfg_mut_t muts[] = {c_arw, c_vrw, c_gate, c_period, c_p0, c_tref, c_sig_neg,
+                                     c_sig_big, c_bridge, c_groups, c_gc, c_lo, c_lsb, c_sing};
+    static sc_calib_t c;
+    sc_config_t cfg;
+    size_t k;
+    (void)state;
+    for (k = 0; k < sizeof muts / sizeof muts[0]; k++) {
+        assert_int_equal(sc_config_default(&cfg, SC_GRADE_MEMS), SC_OK);
+        assert_int_equal(sc_config_check(&cfg), SC_OK);
+        muts[k](&cfg);
+        assert_int_equal(sc_config_check(&cfg), SC_E_ARG);
+        assert_int_equal(sc_init(&c, &cfg), SC_E_ARG);
+    }
+}
+
+/* Navigation-mode compensation with a non-finite LSB is refused. */
+static void test_H05_compensate_refuses_a_nan_lsb(void **state)
+{
+    static const int32_t th[3] = {1, 2, 3}, dv[3] = {0, 0, 98155};
+    static const sc_real_t T[6] = {25, 25, 25, 25, 25, 25}, R[6] = {0};
+    sc_coeffs_t k;
+    sc_real_t o1[3], o2[3];
+    (void)state;
+    api_running();
+    assert_int_equal(sc_coeffs_from_calib(&A.c, &k), SC_OK);
+    assert_int_equal(sc_compensate(&k, (sc_real_t)1e-7, (sc_real_t)1e-6, th, dv, (sc_real_t)0.01,
+                                   T, R, o1, o2), SC_OK);
+    assert_int_equal(sc_compensate(&k, (sc_real_t)NAN, (sc_real_t)1e-6, th, dv, (sc_real_t)0.01,
+                                   T, R, o1, o2), SC_E_ARG);
+    assert_int_equal(sc_compensate(&k, (sc_real_t)1e-7, (sc_real_t)INFINITY, th, dv,
+                                   (sc_real_t)0.01, T, R, o1, o2), SC_E_ARG);
+}
+
+/* Health is never ok when nothing was learned: a unit that never came to
+ * rest (rotating at 5 deg/s) is not_started; a running filter without any
+ * temperature reading (it only propagates) is no_measurement. */
+static void test_H06_health_says_when_nothing_was_learned(void **state)
+{
+    sc_result_t r;
+    int k;
+    (void)state;
+    api_start();
+    A.th[0] = 873; /* 5 deg/s about x */
+    for (k = 0; k < 3000; k++) {
+        A.t += 10000;
+        A.seq++;
+        assert_int_equal(api_push(A.t, A.seq, A.th, A.dv, 0u), SC_OK);
+    }
+    assert_int_equal(sc_get_result(&A.c, &r), SC_OK);
+    assert_int_equal(r.health, SC_HEALTH_NOT_STARTED);
+    assert_string_equal(sc_health_str(r.health), "not_started");
+    api_start();
+    for (k = 0; k < 3000; k++) { /* at rest, no temperature */
+        A.t += 10000;
+        A.seq++;
+        assert_int_equal(api_push(A.t, A.seq, A.th, A.dv, 0u), SC_OK);
+    }
+    assert_int_equal(sc_get_result(&A.c, &r), SC_OK);
+    assert_true(r.counters.cycles > 0u);
+    assert_int_equal(r.counters.meas_used, 0);
+    assert_int_equal(r.health, SC_HEALTH_NO_MEASUREMENT);
+    assert_string_equal(sc_health_str(r.health), "no_measurement");
 }
 
 /* ------------------------------------- rows S: the simulator, a short plan */
@@ -727,6 +888,12 @@ int main(void)
         cmocka_unit_test(test_A14_out_of_range_temperature_is_rejected),
         cmocka_unit_test(test_A15_stuck_temperature_channel_is_detected),
         cmocka_unit_test(test_A16_temperature_time_backward_is_rejected),
+        cmocka_unit_test(test_H01_extreme_time_stamps_are_counted_jumps),
+        cmocka_unit_test(test_H02_one_flipped_time_bit_is_one_anomaly),
+        cmocka_unit_test(test_H03_impossible_checkpoint_contents_are_refused),
+        cmocka_unit_test(test_H04_unusable_configurations_are_refused),
+        cmocka_unit_test(test_H05_compensate_refuses_a_nan_lsb),
+        cmocka_unit_test(test_H06_health_says_when_nothing_was_learned),
         cmocka_unit_test(test_S01_clean_short_plan_reference),
         cmocka_unit_test(test_S02_random_loss_is_bridged_and_consistent),
         cmocka_unit_test(test_S03_loss_bursts_realign_and_stay_consistent),
