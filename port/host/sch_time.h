@@ -7,17 +7,12 @@
 #define SCH_TIME_H
 
 #include <stdint.h>
+#include "sc_math.h"
 
-/* a - b, saturated to [INT64_MIN, INT64_MAX]. */
+/* a - b, saturated to [INT64_MIN, INT64_MAX]: the library's own. */
 static inline int64_t sch_time_diff(int64_t a, int64_t b)
 {
-    if (b < 0 && a > INT64_MAX + b) {
-        return INT64_MAX;
-    }
-    if (b > 0 && a < INT64_MIN + b) {
-        return INT64_MIN;
-    }
-    return a - b;
+    return sc_time_diff_us(a, b);
 }
 
 /* a + b, saturated. */
