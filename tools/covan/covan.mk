@@ -18,6 +18,8 @@ COVAN_MC := $(COVAN_B)/covan_mc
 COVAN_OPT := $(COVAN_B)/covan_opt
 COVAN_OPT_OBJ := $(COVAN_B)/covan_opt.o
 COVAN_TEST_OPT := $(COVAN_B)/test_planopt
+COVAN_REF_OBJ := $(COVAN_B)/covan_ref.o
+COVAN_REF := $(COVAN_B)/covan_ref
 MC_RUNS ?= 100
 MC_OUT ?= build/paper
 PAPER_MC_RUNS ?= 0
@@ -27,7 +29,7 @@ COVAN_CPP := $(CPPFLAGS_LIB) -Itools/sim -Itools/covan -Itests/support
 
 .PHONY: covan paper montecarlo planopt
 
-covan: $(COVAN_BIN) $(COVAN_MC) $(COVAN_OPT)
+covan: $(COVAN_BIN) $(COVAN_MC) $(COVAN_OPT) $(COVAN_REF)
 
 $(COVAN_B):
 	mkdir -p $@
@@ -44,6 +46,14 @@ $(COVAN_OPT_OBJ): tools/covan/covan_opt.c tools/covan/covan_opt.h tools/covan/co
 
 $(COVAN_OPT): tools/covan/covan_opt_main.c $(COVAN_OPT_OBJ) $(COVAN_CORE_OBJ) $(SIM_OBJ) $(LIB_A) | $(COVAN_B)
 	$(CC) $(COVAN_CPP) $(RELAXED) -D_POSIX_C_SOURCE=200809L $(CFLAGS_COMMON) $< $(COVAN_OPT_OBJ) $(COVAN_CORE_OBJ) $(SIM_OBJ) $(LIB_A) \
+	    $(LDFLAGS_COMMON) -lm -o $@
+
+# the model-level reference (tools/covan/covan_ref.h) and its comparison tool
+$(COVAN_REF_OBJ): tools/covan/covan_ref.c tools/covan/covan_ref.h tools/covan/covan_core.h $(wildcard lib/include/*.h) | $(COVAN_B)
+	$(CC) $(COVAN_CPP) $(RELAXED) -D_POSIX_C_SOURCE=200809L $(CFLAGS_COMMON) -c $< -o $@
+
+$(COVAN_REF): tools/covan/covan_ref_main.c $(COVAN_REF_OBJ) $(COVAN_CORE_OBJ) $(SIM_OBJ) $(LIB_A) | $(COVAN_B)
+	$(CC) $(COVAN_CPP) $(RELAXED) $(CFLAGS_COMMON) $< $(COVAN_REF_OBJ) $(COVAN_CORE_OBJ) $(SIM_OBJ) $(LIB_A) \
 	    $(LDFLAGS_COMMON) -lm -o $@
 
 $(COVAN_MC): tools/covan/covan_mc.c $(COVAN_CORE_OBJ) $(SIM_OBJ) $(LIB_A) | $(COVAN_B)

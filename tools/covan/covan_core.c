@@ -413,6 +413,9 @@ int covan_configure(const covan_opts_t *o, sc_sim_config_t *s, sc_config_t *c)
      * data are noise-free, the covariance is that of the real experiment
      * (the quantisation term of R uses the ideal stream's LSB, negligible
      * against the velocity random walk either way). */
+    if (o->cfg_hook != NULL) {
+        o->cfg_hook(c, o->cfg_user);
+    }
     return 0;
 }
 

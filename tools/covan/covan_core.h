@@ -46,6 +46,10 @@ typedef struct {
     double temp_noise;          /* temperature sensor noise, C; < 0 (default): 0
                                    except for the constant profile, where the
                                    nominal 0.005 C is used (see covan_configure) */
+    /* optional: edits the library's configuration after covan_configure
+     * built it (e.g. a priori sigmas, gate; used by covan_ref's cause switches) */
+    void (*cfg_hook)(sc_config_t *c, void *user);
+    void *cfg_user;
 } covan_opts_t;
 
 #define COVAN_NT SC_SIM_N_TEMP
