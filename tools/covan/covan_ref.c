@@ -255,7 +255,7 @@ int covan_ref_run(const covan_opts_t *o, const covan_ref_opts_t *ro, covan_ref_o
     sc_sim_event_t ev;
     layout_t L;
     struct timespec w0, w1;
-    int grade, have_C0 = 0, n_in = 0, n_per, rc, i, j, k, s;
+    int grade, have_C0 = 0, mag_done = 0, n_in = 0, n_per, rc, i, j, k, s;
     memset(out, 0, sizeof *out);
     if (scfg == NULL || sim == NULL || ring == NULL || covan_configure(o, scfg, &cc) != 0
         || sc_sim_init(sim, scfg) != SC_OK) {
@@ -471,6 +471,14 @@ int covan_ref_run(const covan_opts_t *o, const covan_ref_opts_t *ro, covan_ref_o
                 joseph(L.n, P, h, r, ph, ah, K);
                 out->n_updates++;
             }
+        }
+        if (L.ne == 2 && ro->earth_mag_t > 0.0 && t >= ro->earth_mag_t && !mag_done) {
+            /* u_h + du_h has the known magnitude: linearised about the true
+             * u_h = (0, Omega cos phi), the constraint is du_N = 0 */
+            memset(h, 0, sizeof h);
+            h[L.iE + 1] = 1.0;
+            joseph(L.n, P, h, 1e-12, ph, ah, K);
+            mag_done = 1;
         }
         /* next interval: x rows identity, xbar rows zero (reset), no noise */
         memset(R, 0, sizeof R);

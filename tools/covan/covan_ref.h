@@ -65,6 +65,10 @@ typedef struct {
     double tdot_delay_s;     /* regressor dT/dt delayed by this, s (0): a
                                 candidate-cause switch (the library's estimated
                                 rate lags the true one) */
+    double earth_mag_t;      /* earth_states = 1: at the first interval end at or
+                                after this time (> 0), the known magnitude
+                                |u_h| = Omega cos(phi) as one exact scalar
+                                constraint, du_N = 0 (0: never) */
 } covan_ref_opts_t;
 
 typedef struct {

@@ -91,6 +91,8 @@ int main(int argc, char **argv)
             r.r_scale = atof(v);
         } else if (ARG("--ref-tdot-delay")) {
             r.tdot_delay_s = atof(v);
+        } else if (ARG("--ref-earth-mag")) {
+            r.earth_mag_t = atof(v);
         } else if (ARG("--ref-earth-sigma")) {
             r.sigma_earth_degh = atof(v);
         } else if (ARG("--lib-earth-sigma")) {
