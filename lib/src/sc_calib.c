@@ -755,6 +755,88 @@ static SC_NOINLINE void release_scale_products(sc_calib_t *c, const sc_real_t dx
     }
 }
 
+/* The horizontal Earth rate's magnitude is known, U = Omega cos(phi); only
+ * its direction (the azimuth) is not. The two Earth-rate states keep the
+ * error model linear whatever the azimuth (docs/MODEL-NOTES.md), but alone
+ * they drop that fact, and with it the gyro bias along the horizontal Earth
+ * rate whenever a cycle's table axis leaves it unmodulated (issue 15: on the
+ * nav chamber plan of three 8-turn cycles the gyro.bias sigmas were 1.20-
+ * 1.39x those of MODEL.md's model with the azimuth linearised;
+ * tools/covan/covan_ref). So the magnitude is used as a scalar measurement
+ * of the Earth-rate states along the direction n of u^ (the applied
+ * estimate; the part not yet applied, x_e, is one cycle's update):
+ * |u^ + du| = U linearised at u^: z = U - |u^|, h = n on (earth.e, earth.n)
+ * (innovation z - n.x_e). Its error is the second-order term q = du_p^2 / 2U
+ * of the error across n, p; its variance is taken as E[q^2] = 3 var_p^2 / 4U^2
+ * plus a floor (1e-3 deg/h)^2. It is used only when
+ *  - E[q] = var_p / 2U < 1e-3 of the a priori gyro.bias.x sigma (1e-3 deg/h
+ *    nav): a biased constraint would shift the correlated gyro biases for
+ *    good, whatever later uses do to du (MODEL.md's heading trap; with only
+ *    a relative test the first use came right after gyrocompassing, var_p
+ *    ~ (1 deg/h)^2, and test_calib's heading seeds went from 2.5 to 6.7
+ *    sigma), and
+ *  - var_n > 4 r: it then cuts the variance along n at least 4x; r is
+ *    reduced to r var_n / (var_n - r), so that the posterior variance along n
+ *    is r, not less (a later, sharper use relinearises and does not count
+ *    the same constraint twice).
+ * Measured: used 1-2 times in nav runs (first after the first re-mount), 3-5
+ * in MEMS runs, innovations within 1.3 sigma; a frame reset restarts it with
+ * the Earth-rate states. Cost:
+ * the 2 x 2 block of the Earth-rate states from the factors (3 (n - 5)
+ * multiply-adds) every cycle, a Bierman update when used. Not inlined (its
+ * h[] would sit on sc_step's deepest path). */
+#define SC_EARTH_MAG_GAIN SC_R(4.0)
+#define SC_EARTH_MAG_FLOOR SC_R(1e-3) /* deg/h */
+#define SC_EARTH_MAG_BIAS SC_R(1e-3)  /* E[q] / a priori gyro.bias.x sigma */
+static SC_NOINLINE void use_earth_magnitude(sc_calib_t *c)
+{
+    const int e = SC_X_EARTH;
+    const sc_real_t si = sc_state_info(SC_X_EARTH)->si_per_unit;
+    const sc_real_t U = c->u_sd[1] / si; /* Omega cos(phi), deg/h */
+    const sc_real_t v0 = c->u_hat[0] / si, v1 = c->u_hat[1] / si;
+    const sc_real_t vn = sc_sqrt(v0 * v0 + v1 * v1);
+    sc_real_t pee, pen, pnn, n0, n1, var_n, var_p, r, h[NS], nu = SC_R(0.0), s = SC_R(1.0);
+    int j;
+    if (!(vn > SC_R(0.5) * U) || !estimated(c, SC_X_GYRO_BIAS)) {
+        return;
+    }
+    /* P of states e, e + 1 from P = U D U^T */
+    pee = c->ud.d[e] + c->ud.u[SC_UD_IDX(e, e + 1)] * c->ud.u[SC_UD_IDX(e, e + 1)] * c->ud.d[e + 1];
+    pen = c->ud.u[SC_UD_IDX(e, e + 1)] * c->ud.d[e + 1];
+    pnn = c->ud.d[e + 1];
+    for (j = e + 2; j < NS; j++) {
+        const sc_real_t a = c->ud.u[SC_UD_IDX(e, j)], b = c->ud.u[SC_UD_IDX(e + 1, j)];
+        pee += a * a * c->ud.d[j];
+        pen += a * b * c->ud.d[j];
+        pnn += b * b * c->ud.d[j];
+    }
+    n0 = v0 / vn;
+    n1 = v1 / vn;
+    var_n = n0 * n0 * pee + SC_R(2.0) * n0 * n1 * pen + n1 * n1 * pnn;
+    var_p = n1 * n1 * pee - SC_R(2.0) * n0 * n1 * pen + n0 * n0 * pnn;
+    r = SC_R(0.75) * var_p * var_p / (U * U) + SC_EARTH_MAG_FLOOR * SC_EARTH_MAG_FLOOR;
+    /* E[q] = var_p / 2U must be negligible in absolute terms: a biased
+     * constraint shifts the correlated gyro biases for good, whatever
+     * later, sharper uses do to du itself */
+    if (!(var_p < SC_R(2.0) * U * SC_EARTH_MAG_BIAS * c->cfg.sigma0[SC_X_GYRO_BIAS])
+        || !(var_n > SC_EARTH_MAG_GAIN * r)) {
+        return;
+    }
+    /* only the information not yet there: the posterior variance along n is
+     * r itself, not (1/var_n + 1/r)^-1 (a re-application must not count
+     * the same constraint twice) */
+    r = r * var_n / (var_n - r);
+    for (j = 0; j < NS; j++) {
+        h[j] = SC_R(0.0);
+    }
+    h[e] = n0;
+    h[e + 1] = n1;
+    if (sc_ud_bierman_update(&c->ud, c->x, h, U - vn, r,
+                             c->cfg.gate_chi2, &nu, &s) == SC_E_REJECTED) {
+        c->cnt.meas_rejected++; /* the estimate contradicts a known constant */
+    }
+}
+
 sc_status_t sc_step(sc_calib_t *c)
 {
     sc_model_env_t env;
@@ -898,6 +980,9 @@ sc_status_t sc_step(sc_calib_t *c)
     }
     if (c->att_applied != 0 && x_applied[SC_X_ATT + 2] != SC_R(0.0)) {
         turn_tilt(c, x_applied[SC_X_ATT + 2] * MRAD);
+    }
+    if (nmeas > 0) {
+        use_earth_magnitude(c);
     }
     check_health(c);
     c->cnt.cycles++;

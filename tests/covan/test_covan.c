@@ -39,7 +39,7 @@ typedef struct {
     double e_unres[3]; /* the mirror's own E[e_j^2] of the previous cycle */
     double max_rel;
     int max_at_cycle, max_state;
-    long steps, updates, deferred;
+    long steps, updates, deferred, earth_mag;
     int bad; /* decisions the mirror cannot reproduce (rejections, errors) */
 } dense_t;
 
@@ -148,7 +148,7 @@ static void shear(dense_t *d, int i, int m, double k)
  * change of this cycle's updates from the library's means before and after
  * (undoing the subtraction of what was applied and the turn), the shears of
  * the bias states by the revealed e, and the variance released. */
-static void release(dense_t *d, const sc_calib_t *cal, const double *phi)
+static void release(dense_t *d, const sc_calib_t *cal, const double *phi, const double dxc[2])
 {
     static const int gam_r[6] = {0, 1, 1, 2, 2, 2};
     static const int gam_c[6] = {0, 0, 1, 0, 1, 2};
@@ -157,7 +157,7 @@ static void release(dense_t *d, const sc_calib_t *cal, const double *phi)
                       / (double)sc_state_info(SC_X_ACC_BIAS)->si_per_unit;
     const sc_model_acc_t *a = &cal->acc_latched;
     const double cs = cos(d->psi), sn = sin(d->psi);
-    const double p0 = (double)cal->x[0], p1 = (double)cal->x[1];
+    const double p0 = (double)cal->x[0] - dxc[0], p1 = (double)cal->x[1] - dxc[1];
     double xs[2], dx[2], v[3], eh[3], q[3] = {0.0, 0.0, 0.0};
     int i, k, m;
     /* before the turn: x = R(psi) x_post; before the subtraction: + x_pre */
@@ -191,6 +191,47 @@ static void release(dense_t *d, const sc_calib_t *cal, const double *phi)
     }
 }
 
+/* The library's use of the known horizontal Earth-rate magnitude
+ * (sc_calib.c, use_earth_magnitude), recomputed in double from the dense P
+ * and the library's applied Earth rate u^ (unchanged by sc_step): same
+ * decision, same row h and variance *r (returned 1 if used). The constants
+ * must match sc_calib.c. The Earth-rate block of P is not changed by the
+ * release or the tilt turn that come before it in the library. */
+static int earth_mag(const dense_t *d, const sc_calib_t *cal, double *h, double *r, double *s)
+{
+    const double gain = 4.0, floor_degh = 1e-3, bias = 1e-3;
+    const int e = SC_X_EARTH;
+    const double si = (double)sc_state_info(e)->si_per_unit;
+    const double U = (double)cal->u_sd[1] / si;
+    const double pee = d->P[e * N + e], pen = d->P[e * N + e + 1], pnn = d->P[(e + 1) * N + e + 1];
+    const double v0 = (double)cal->u_hat[0] / si, v1 = (double)cal->u_hat[1] / si;
+    const double vn = sqrt(v0 * v0 + v1 * v1);
+    double n0, n1, var_n, var_p;
+    int i;
+    if (!(vn > 0.5 * U)) {
+        return 0;
+    }
+    n0 = v0 / vn;
+    n1 = v1 / vn;
+    var_n = n0 * n0 * pee + 2.0 * n0 * n1 * pen + n1 * n1 * pnn;
+    var_p = n1 * n1 * pee - 2.0 * n0 * n1 * pen + n0 * n0 * pnn;
+    *r = 0.75 * var_p * var_p / (U * U) + floor_degh * floor_degh;
+    if (!(var_p < 2.0 * U * bias * (double)cal->cfg.sigma0[SC_X_GYRO_BIAS]) || !(var_n > gain * *r)) {
+        return 0;
+    }
+    *r = *r * var_n / (var_n - *r);
+    *s = var_n + *r;
+    for (i = 0; i < N; i++) {
+        h[i] = 0.0;
+    }
+    h[e] = n0;
+    h[e + 1] = n1;
+    /* the innovation the library had, from its mean after the update:
+     * x_e = x_e,pre + K_e nu, nu = z - h x_e,pre, h K = var_n / s, so
+     * nu = (z - h x_e) s / r with z = U - |u^| */
+    return 1;
+}
+
 static void hook(void *user, const sc_calib_t *cal, int post)
 {
     dense_t *d = user;
@@ -217,8 +258,9 @@ static void hook(void *user, const sc_calib_t *cal, int post)
         const unsigned used = cal->cnt.meas_used - d->before.meas_used;
         const unsigned rej = cal->cnt.meas_rejected - d->before.meas_rejected;
         const unsigned num = cal->cnt.numeric_errors - d->before.numeric_errors;
-        double phi[3 * N], h[N];
+        double phi[3 * N], h[N], hm[N], rm = 0.0, sm = 1.0, dxc[2];
         sc_real_t var[N];
+        int em;
         if (cal->cnt.cycles == d->before.cycles) {
             d->bad++; /* sc_step failed before the time update */
             return;
@@ -238,8 +280,28 @@ static void hook(void *user, const sc_calib_t *cal, int post)
             joseph(d, h, k == 2 ? (double)o->r3_mg2 : (double)o->r_mg2);
             d->updates++;
         }
+        em = used > 0 && earth_mag(d, cal, hm, &rm, &sm);
+        dxc[0] = dxc[1] = 0.0;
+        if (em) {
+            /* what the library's Earth-magnitude update (after the release
+             * and the turn) moved the tilt means by, so that the release
+             * sees the tilt change of this cycle's measurements only */
+            const int e = SC_X_EARTH;
+            const double si = (double)sc_state_info(e)->si_per_unit;
+            const double v0 = (double)cal->u_hat[0] / si, v1 = (double)cal->u_hat[1] / si;
+            const double z = (double)cal->u_sd[1] / si - sqrt(v0 * v0 + v1 * v1);
+            const double nu = (z - hm[e] * (double)cal->x[e] - hm[e + 1] * (double)cal->x[e + 1])
+                              * sm / rm;
+            const double cs = cos(d->psi), sn = sin(d->psi);
+            double kt[2];
+            for (i = 0; i < 2; i++) {
+                kt[i] = (d->P[i * N + e] * hm[e] + d->P[i * N + e + 1] * hm[e + 1]) / sm * nu;
+            }
+            dxc[0] = cs * kt[0] + sn * kt[1];
+            dxc[1] = -sn * kt[0] + cs * kt[1];
+        }
         if (used > 0) {
-            release(d, cal, phi);
+            release(d, cal, phi, dxc);
         }
         if (d->psi != 0.0) {
             /* the tilt states turn with the frame: P <- T P T^T, rows and
@@ -255,6 +317,11 @@ static void hook(void *user, const sc_calib_t *cal, int post)
                 d->P[i * N + 0] = cs * a + sn * b;
                 d->P[i * N + 1] = -sn * a + cs * b;
             }
+        }
+        if (em) {
+            joseph(d, hm, rm);
+            d->updates++;
+            d->earth_mag++;
         }
         d->steps++;
         assert_int_equal(sc_ud_variances(&cal->ud, var), SC_OK);
@@ -276,9 +343,9 @@ static void run_case(const covan_opts_t *o, const char *label)
     covan_out_t out;
     assert_non_null(d);
     assert_int_equal(covan_run(o, &out, hook, d), 0);
-    printf("# %s: %ld cycles, %ld scalar updates, %ld deferred; max rel sigma diff %.3g "
+    printf("# %s: %ld cycles, %ld scalar updates (%ld of the Earth-rate magnitude), %ld deferred; max rel sigma diff %.3g "
            "(state %s, cycle %d); tolerance %.0e\n",
-           label, d->steps, d->updates, d->deferred, d->max_rel,
+           label, d->steps, d->updates, d->earth_mag, d->deferred, d->max_rel,
            sc_state_info(d->max_state)->name, d->max_at_cycle, TOL);
     assert_int_equal(d->bad, 0);
     assert_true(d->steps > 1000);
