@@ -87,7 +87,13 @@ $(COVAN_TEST_MC): tests/covan/test_mc_chain.c $(SC_GEN) $(HOST_SIM) $(COVAN_MC) 
 	$(CC) $(RELAXED) $(CFLAGS_COMMON) -DSC_GEN_PATH='"$(SC_GEN)"' -DHOST_SIM_PATH='"$(HOST_SIM)"' \
 	    -DCOVAN_MC_PATH='"$(COVAN_MC)"' $< $(LDFLAGS_COMMON) -lcmocka -o $@
 
-EXTRA_TEST_BIN += $(COVAN_TEST) $(COVAN_TEST_OPT) $(COVAN_TEST_MC)
+# the library's final sigmas against the model-level reference (issue 15)
+COVAN_TEST_REF := $(COVAN_B)/test_modelref
+$(COVAN_TEST_REF): tests/covan/test_modelref.c $(COVAN_REF_OBJ) $(COVAN_CORE_OBJ) $(SIM_OBJ) $(LIB_A) | $(COVAN_B)
+	$(CC) $(COVAN_CPP) $(RELAXED) $(CFLAGS_COMMON) $< $(COVAN_REF_OBJ) $(COVAN_CORE_OBJ) $(SIM_OBJ) $(LIB_A) \
+	    $(LDFLAGS_COMMON) -lcmocka -lm -o $@
+
+EXTRA_TEST_BIN += $(COVAN_TEST) $(COVAN_TEST_OPT) $(COVAN_TEST_MC) $(COVAN_TEST_REF)
 
 # PAPER_MC_RUNS=N (> 0) / PLANOPT=1: rerun the sc_gen -> host_sim Monte Carlo / the
 # plan optimiser too (else their results in build/paper are used; sc_gen
