@@ -783,8 +783,9 @@ static SC_NOINLINE void release_scale_products(sc_calib_t *c, const sc_real_t dx
  * in MEMS runs, innovations within 1.3 sigma; a frame reset restarts it with
  * the Earth-rate states. Cost:
  * the 2 x 2 block of the Earth-rate states from the factors (3 (n - 5)
- * multiply-adds) every cycle, a Bierman update when used. Not inlined (its
- * h[] would sit on sc_step's deepest path). */
+ * multiply-adds) every cycle, a Bierman update when used; stack: sc_step's
+ * deepest path (to the Bierman update) grows by this frame only (no n-vector:
+ * h lives in the time update's workspace). */
 #define SC_EARTH_MAG_GAIN SC_R(4.0)
 #define SC_EARTH_MAG_FLOOR SC_R(1e-3) /* deg/h */
 #define SC_EARTH_MAG_BIAS SC_R(1e-3)  /* E[q] / a priori gyro.bias.x sigma */
@@ -795,7 +796,10 @@ static SC_NOINLINE void use_earth_magnitude(sc_calib_t *c)
     const sc_real_t U = c->u_sd[1] / si; /* Omega cos(phi), deg/h */
     const sc_real_t v0 = c->u_hat[0] / si, v1 = c->u_hat[1] / si;
     const sc_real_t vn = sc_sqrt(v0 * v0 + v1 * v1);
-    sc_real_t pee, pen, pnn, n0, n1, var_n, var_p, r, h[NS], nu = SC_R(0.0), s = SC_R(1.0);
+    /* h: the time update's scratch (garbage after it, unused until the next
+     * cycle's), so that no n-vector sits on sc_step's deepest stack path */
+    sc_real_t *const h = c->ws.top;
+    sc_real_t pee, pen, pnn, n0, n1, var_n, var_p, r, nu = SC_R(0.0), s = SC_R(1.0);
     int j;
     if (!(vn > SC_R(0.5) * U) || !estimated(c, SC_X_GYRO_BIAS)) {
         return;
