@@ -8,6 +8,8 @@
  *   --ref-no-xbar          reference measurement at the interval's end
  *   --ref-rscale K         reference R times K
  *   --ref-tdot-delay S     reference dT/dt regressor delayed by S
+ *   --ref-earth-sigma DEGH reference a priori of the Earth-rate states (--ref-earth 1)
+ *   --ref-earth-mag T      --ref-earth 1: the known magnitude as one exact constraint at T s
  *   --lib-earth-sigma DEGH library a priori of earth.e/earth.n
  *   --lib-gate CHI2        library gate (0: none)
  *   --checkpoints "t1,t2"  sigma histories at these times (default: plan quarters)
