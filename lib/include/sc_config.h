@@ -122,6 +122,21 @@
 #define SC_RELEASE_MIN_EPS SC_R(0.25)
 #define SC_RELEASE_RESTART SC_R(0.01)
 
+/* The known horizontal Earth-rate magnitude (sc_cycle.c,
+ * docs/MODEL-NOTES.md "Earth-rate magnitude"): used while its second-order
+ * error's mean is below SC_EARTH_MAG_BIAS of the a priori gyro bias sigma
+ * and it cuts the variance along the Earth rate at least SC_EARTH_MAG_GAIN
+ * times; its variance has a floor of SC_EARTH_MAG_FLOOR_DEGH^2 (deg/h)^2. */
+#ifndef SC_EARTH_MAG_GAIN
+#define SC_EARTH_MAG_GAIN SC_R(4.0)
+#endif
+#ifndef SC_EARTH_MAG_FLOOR_DEGH
+#define SC_EARTH_MAG_FLOOR_DEGH SC_R(1e-3)
+#endif
+#ifndef SC_EARTH_MAG_BIAS
+#define SC_EARTH_MAG_BIAS SC_R(1e-3)
+#endif
+
 /* A parameter group held fixed keeps its a priori variance times
  * SC_FIXED_SIGMA_SCALE^2 (negligible, but a valid positive D). */
 #define SC_FIXED_SIGMA_SCALE SC_R(1e-6)

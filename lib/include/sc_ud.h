@@ -282,6 +282,11 @@ sc_status_t sc_ud_add_diag(sc_ud_t *ud, int k, sc_real_t q);
  */
 sc_status_t sc_ud_shear(sc_ud_t *ud, sc_real_t *x, int i, int m, sc_real_t k);
 
+/* The covariance of states i and i + 1 from the factors: P[0] = P(i, i),
+ * P[1] = P(i, i + 1), P[2] = P(i + 1, i + 1). SC_E_ARG, SC_E_DIM (i out of
+ * range). Cost: 3 (n - i - 2) multiply-adds. */
+sc_status_t sc_ud_cov_pair(const sc_ud_t *ud, int i, sc_real_t P[3]);
+
 /*
  * sc_ud_reset_leading: gives the first k states fresh, uncorrelated
  * variances var[0..k-1] and leaves the covariance of the others untouched:

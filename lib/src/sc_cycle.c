@@ -116,6 +116,58 @@ SC_COLD static SC_NOINLINE void release_scale_products(sc_instance_t *c, const s
     }
 }
 
+/* The horizontal Earth rate's magnitude is known, U = Omega cos(phi); only
+ * its direction (the azimuth) is not. The two Earth-rate states keep the
+ * error model linear whatever the azimuth, but alone they drop that fact,
+ * and with it the gyro bias along the horizontal Earth rate whenever a
+ * cycle's table axis leaves it unmodulated (docs/MODEL-NOTES.md "Earth-rate
+ * magnitude"). So |u^ + du| = U is used as a scalar measurement of the
+ * Earth-rate states along n = u^/|u^|: z = U - |u^|, h = n. Its error is
+ * the second-order term du_p^2 / 2U of the error across n, of mean square
+ * 3 var_p^2 / 4U^2 (plus a floor, SC_EARTH_MAG_FLOOR_DEGH^2). It is used only
+ * while E[q] = var_p / 2U is below SC_EARTH_MAG_BIAS of the a priori gyro
+ * bias sigma (a biased constraint would shift the correlated gyro biases
+ * for good: the heading trap of docs/MODEL.md) and var_n exceeds
+ * SC_EARTH_MAG_GAIN r; r is then raised so that the posterior variance
+ * along n is r, and a later, sharper use does not count the constraint
+ * twice. O(n): the 2 x 2 block from the factors and, when used, one Bierman
+ * update (h in the time update's workspace: no n-vector on the stack). */
+SC_COLD static SC_NOINLINE void use_earth_magnitude(sc_instance_t *c)
+{
+    const int e = SC_X_EARTH;
+    const sc_real_t si = sc_state_info(SC_X_EARTH)->si_per_unit;
+    const sc_real_t U = c->u_sd[1] / si; /* Omega cos(phi), deg/h */
+    const sc_real_t v0 = c->u_hat[0] / si, v1 = c->u_hat[1] / si;
+    const sc_real_t vn = sc_sqrt(v0 * v0 + v1 * v1);
+    const sc_real_t floor2 = SC_EARTH_MAG_FLOOR_DEGH * SC_EARTH_MAG_FLOOR_DEGH;
+    sc_real_t *const h = c->ws.top;
+    sc_real_t P[3], n0, n1, var_n, var_p, r, nu = SC_R(0.0), s = SC_R(1.0);
+    int j;
+    if (!(vn > SC_R(0.5) * U) || !sc_estimated(c, SC_X_GYRO_BIAS)
+        || sc_ud_cov_pair(&c->ud, e, P) != SC_OK) {
+        return;
+    }
+    n0 = v0 / vn;
+    n1 = v1 / vn;
+    var_n = n0 * n0 * P[0] + SC_R(2.0) * n0 * n1 * P[1] + n1 * n1 * P[2];
+    var_p = n1 * n1 * P[0] - SC_R(2.0) * n0 * n1 * P[1] + n0 * n0 * P[2];
+    r = SC_R(0.75) * var_p * var_p / (U * U) + floor2;
+    if (!(var_p < SC_R(2.0) * U * SC_EARTH_MAG_BIAS * c->cfg.sigma0[SC_X_GYRO_BIAS])
+        || !(var_n > SC_EARTH_MAG_GAIN * r)) {
+        return;
+    }
+    r = r * var_n / (var_n - r);
+    for (j = 0; j < NS; j++) {
+        h[j] = SC_R(0.0);
+    }
+    h[e] = n0;
+    h[e + 1] = n1;
+    if (sc_ud_bierman_update(&c->ud, c->x, h, U - vn, r, c->cfg.gate_chi2, &nu, &s)
+        == SC_E_REJECTED) {
+        c->cnt.meas_rejected++; /* the estimate contradicts a known constant */
+    }
+}
+
 /* The interval's rows; the columns of groups held fixed cleared. */
 static sc_status_t build_rows(sc_instance_t *c)
 {
@@ -326,6 +378,9 @@ sc_status_t sc_cycle_run(sc_instance_t *c)
     }
     if (c->att_applied != 0 && x_applied[SC_X_ATT + 2] != SC_R(0.0)) {
         turn_tilt(c, x_applied[SC_X_ATT + 2] * SC_MRAD);
+    }
+    if (nmeas > 0) {
+        use_earth_magnitude(c);
     }
     check_health(c);
     c->cnt.cycles++;

@@ -584,6 +584,35 @@ SC_COLD sc_status_t sc_ud_shear(sc_ud_t *ud, sc_real_t *x, int i, int m, sc_real
     return SC_OK;
 }
 
+SC_COLD sc_status_t sc_ud_cov_pair(const sc_ud_t *ud, int i, sc_real_t P[3])
+{
+    const sc_status_t st = check_factor(ud);
+    sc_real_t a, b;
+    int j;
+    if (st != SC_OK) {
+        return st;
+    }
+    if (P == NULL) {
+        return SC_E_ARG;
+    }
+    if (i < 0 || i + 1 >= ud->n) {
+        return SC_E_DIM;
+    }
+    /* P = U D U^T on rows i, i + 1: the diagonal of U is 1, below it 0 */
+    a = ud->u[SC_UD_IDX(i, i + 1)];
+    P[0] = ud->d[i] + a * a * ud->d[i + 1];
+    P[1] = a * ud->d[i + 1];
+    P[2] = ud->d[i + 1];
+    for (j = i + 2; j < ud->n; j++) {
+        a = ud->u[SC_UD_IDX(i, j)];
+        b = ud->u[SC_UD_IDX(i + 1, j)];
+        P[0] += a * a * ud->d[j];
+        P[1] += a * b * ud->d[j];
+        P[2] += b * b * ud->d[j];
+    }
+    return SC_OK;
+}
+
 SC_COLD sc_status_t sc_ud_reset_leading(sc_ud_t *ud, int k, const sc_real_t *var)
 {
     int i, j;

@@ -21,6 +21,8 @@ COVAN_MC := $(COVAN_B)/covan_mc
 COVAN_OPT := $(COVAN_B)/covan_opt
 COVAN_OPT_OBJ := $(COVAN_B)/covan_opt.o
 COVAN_TEST_OPT := $(COVAN_B)/test_planopt
+COVAN_REF_OBJ := $(COVAN_B)/covan_ref.o
+COVAN_REF := $(COVAN_B)/covan_ref
 MC_RUNS ?= 100
 MC_OUT ?= build/paper
 PAPER_MC_RUNS ?= 0
@@ -30,7 +32,7 @@ COVAN_CPP := $(CPPFLAGS_LIB) -Iport/host -Itools/sim -Itools/covan -Itests/suppo
 
 .PHONY: covan paper montecarlo planopt
 
-covan: $(COVAN_BIN) $(COVAN_MC) $(COVAN_OPT)
+covan: $(COVAN_BIN) $(COVAN_MC) $(COVAN_OPT) $(COVAN_REF)
 
 $(COVAN_B):
 	mkdir -p $@
@@ -51,6 +53,14 @@ $(COVAN_OPT_OBJ): tools/covan/covan_opt.c tools/covan/covan_opt.h tools/covan/co
 
 $(COVAN_OPT): tools/covan/covan_opt_main.c $(COVAN_OPT_OBJ) $(COVAN_CORE_OBJ) $(SIM_OBJ) $(LIB_A) | $(COVAN_B)
 	$(CC) $(COVAN_CPP) $(RELAXED) -D_POSIX_C_SOURCE=200809L $(CFLAGS_COMMON) $< $(COVAN_OPT_OBJ) $(COVAN_CORE_OBJ) $(SIM_OBJ) $(LIB_A) \
+	    $(LDFLAGS_COMMON) -lm -o $@
+
+# the model-level reference (tools/covan/covan_ref.h) and its comparison tool
+$(COVAN_REF_OBJ): tools/covan/covan_ref.c tools/covan/covan_ref.h tools/covan/covan_core.h $(wildcard lib/include/*.h) | $(COVAN_B)
+	$(CC) $(COVAN_CPP) $(RELAXED) -D_POSIX_C_SOURCE=200809L $(CFLAGS_COMMON) -c $< -o $@
+
+$(COVAN_REF): tools/covan/covan_ref_main.c $(COVAN_REF_OBJ) $(COVAN_CORE_OBJ) $(SIM_OBJ) $(LIB_A) | $(COVAN_B)
+	$(CC) $(COVAN_CPP) $(RELAXED) $(CFLAGS_COMMON) $< $(COVAN_REF_OBJ) $(COVAN_CORE_OBJ) $(SIM_OBJ) $(LIB_A) \
 	    $(LDFLAGS_COMMON) -lm -o $@
 
 $(COVAN_MC): tools/covan/covan_mc.c $(COVAN_CORE_OBJ) $(SIM_OBJ) $(LIB_A) | $(COVAN_B)
@@ -84,7 +94,13 @@ $(COVAN_TEST_MC): tests/covan/test_mc_chain.c $(SC_GEN) $(HOST_SIM) $(COVAN_MC) 
 	$(CC) $(RELAXED) $(CFLAGS_COMMON) -DSC_GEN_PATH='"$(SC_GEN)"' -DHOST_SIM_PATH='"$(HOST_SIM)"' \
 	    -DCOVAN_MC_PATH='"$(COVAN_MC)"' $< $(LDFLAGS_COMMON) -lcmocka -o $@
 
-EXTRA_TEST_BIN += $(COVAN_TEST) $(COVAN_TEST_OPT) $(COVAN_TEST_MC)
+# the library's final sigmas against the model-level reference (issue 15)
+COVAN_TEST_REF := $(COVAN_B)/test_modelref
+$(COVAN_TEST_REF): tests/covan/test_modelref.c $(COVAN_REF_OBJ) $(COVAN_CORE_OBJ) $(SIM_OBJ) $(LIB_A) | $(COVAN_B)
+	$(CC) $(COVAN_CPP) $(RELAXED) $(CFLAGS_COMMON) $< $(COVAN_REF_OBJ) $(COVAN_CORE_OBJ) $(SIM_OBJ) $(LIB_A) \
+	    $(LDFLAGS_COMMON) -lcmocka -lm -o $@
+
+EXTRA_TEST_BIN += $(COVAN_TEST) $(COVAN_TEST_OPT) $(COVAN_TEST_MC) $(COVAN_TEST_REF)
 
 # PAPER_MC_RUNS=N (> 0) / PLANOPT=1: rerun the sc_gen -> host_sim Monte Carlo / the
 # plan optimiser too (else their results in build/paper are used; sc_gen
