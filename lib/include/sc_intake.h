@@ -46,27 +46,34 @@ typedef struct {
     uint8_t jump_run;                /* consecutive consistent jumps */
 } sc_intake_t;
 
-/* What the orchestrator must do with an accepted sample (the bridging
- * fields are set only when bridge_n > 0). */
+/* What the orchestrator must do with a sample. */
+typedef enum {
+    SC_INTAKE_PLAIN = 0,    /* integrate it over v->dt_us (the only field set) */
+    SC_INTAKE_FIRST = 1,    /* the first good sample: it only starts the clock */
+    SC_INTAKE_GAP = 2,      /* samples are missing before it: bridge v->bridge_n
+                               of them, or restart if v->restart; then integrate */
+    SC_INTAKE_REJECTED = 3  /* rejected and counted */
+} sc_intake_kind_t;
+
 typedef struct {
     int32_t dt_us;          /* the sample's period (nominal if its step was absurd) */
-    int32_t first;          /* 1: the first good sample: it only starts the clock */
-    int32_t bridge_n;       /* missing samples before it to bridge (0: none) */
-    int32_t restart;        /* 1: a gap too long to bridge: the attitude is lost */
-    int64_t prev_utime_us;  /* the previous good sample's time (bridging starts there) */
-    int32_t bth[3], bv[3];  /* the bridged samples' increments, counts */
-    sc_real_t bridge_dmax;  /* largest rate change over the gap, rad per sample */
+    int32_t bridge_n;       /* SC_INTAKE_GAP: missing samples to bridge (0: restart) */
+    int32_t restart;        /* SC_INTAKE_GAP: 1, a gap too long to bridge */
+    int64_t prev_utime_us;  /* SC_INTAKE_GAP: the previous good sample's time */
+    int32_t bth[3], bv[3];  /* SC_INTAKE_GAP: the bridged samples' increments, counts */
+    sc_real_t bridge_dmax;  /* SC_INTAKE_GAP: largest rate change over the gap, rad */
 } sc_intake_verdict_t;
 
 /* Limits from a validated configuration (sc_config_check). */
 void sc_intake_init(sc_intake_t *in, const sc_config_t *cfg);
 
 /* Checks one sample against the intake state and the (validated)
- * configuration it was initialised with. SC_OK: accepted, *v says what to
- * do; SC_E_REJECTED: rejected and counted in cnt (duplicate, order, status,
- * range); the intake counters samples, used, lost, time_anomalies are kept
- * here too. */
-sc_status_t sc_intake_check(sc_intake_t *in, const sc_config_t *cfg, sc_counters_t *cnt,
+ * configuration it was initialised with, and says what to do with it
+ * (*v as the kind says). Rejections (duplicate, order, status, range) and
+ * the intake counters samples, used, lost, time_anomalies are counted in
+ * cnt. The common case (the next sequence number, a plausible period, no
+ * flag, plausible counts) takes a short path. */
+sc_intake_kind_t sc_intake_check(sc_intake_t *in, const sc_config_t *cfg, sc_counters_t *cnt,
                             int64_t utime_us, int32_t seq,
                             const int32_t dtheta_counts[3], const int32_t dv_counts[3],
                             uint32_t status, sc_intake_verdict_t *v);

@@ -82,30 +82,38 @@ SC_COLD static void wait_static(sc_instance_t *c, const int32_t dth[3], const in
     }
 }
 
+/* Samples are missing before this one: bridged if the gap is short, else
+ * the attitude is lost. */
+SC_COLD static void gap(sc_instance_t *c, const sc_intake_verdict_t *v)
+{
+    if (v->restart == 0) {
+        sc_interval_bridge(c, v);
+    } else if (c->phase == SC_PHASE_RUNNING) {
+        sc_interval_realign(c);
+    } else {
+        sc_rest_restart(&c->rest);
+    }
+}
+
 sc_status_t sc_push_imu(sc_calib_t *cal, int64_t utime_us, int32_t seq,
                         const int32_t dtheta_counts[3], const int32_t dv_counts[3],
                         uint32_t status)
 {
     sc_instance_t *const c = sc_inspect_mut(cal);
     sc_intake_verdict_t v;
-    sc_status_t st;
+    sc_intake_kind_t k;
     if (cal == NULL || dtheta_counts == NULL || dv_counts == NULL) {
         return SC_E_ARG;
     }
-    st = sc_intake_check(&c->in, &c->cfg, &c->cnt, utime_us, seq, dtheta_counts, dv_counts, status, &v);
-    if (st != SC_OK || v.first != 0) {
-        return st;
-    }
-    if (v.bridge_n > 0) {
-        sc_interval_bridge(c, &v);
-    } else if (v.restart != 0) {
-        if (c->phase == SC_PHASE_RUNNING) {
-            sc_interval_realign(c);
-        } else {
-            sc_rest_restart(&c->rest);
+    k = sc_intake_check(&c->in, &c->cfg, &c->cnt, utime_us, seq, dtheta_counts, dv_counts, status, &v);
+    if (k != SC_INTAKE_PLAIN) {
+        if (k == SC_INTAKE_REJECTED) {
+            return SC_E_REJECTED;
         }
-    } else {
-        /* no gap */
+        if (k == SC_INTAKE_FIRST) {
+            return SC_OK;
+        }
+        gap(c, &v);
     }
     /* from here on the sample's time is the intake's (the sequence's time
      * if the time stamp jumped) */

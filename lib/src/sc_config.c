@@ -154,7 +154,7 @@ SC_COLD static uint32_t group_of(int k)
     return SC_GROUP_GYRO_GSENS;
 }
 
-int sc_estimated(const sc_instance_t *c, int k)
+SC_SMALL int sc_estimated(const sc_instance_t *c, int k)
 {
     return k < SC_N_NAV || (c->cfg.groups & group_of(k)) != 0u;
 }

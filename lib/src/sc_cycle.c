@@ -169,7 +169,7 @@ SC_COLD static SC_NOINLINE void use_earth_magnitude(sc_instance_t *c)
 }
 
 /* The interval's rows; the columns of groups held fixed cleared. */
-static sc_status_t build_rows(sc_instance_t *c)
+SC_SMALL static sc_status_t build_rows(sc_instance_t *c)
 {
     sc_model_env_t env;
     sc_model_rows_t *const o = &c->rows;
@@ -199,7 +199,7 @@ static sc_status_t build_rows(sc_instance_t *c)
 }
 
 /* Mean and factors over the interval: x_att <- A x_att + B x_rest. */
-static sc_status_t propagate(sc_instance_t *c)
+SC_SMALL static sc_status_t propagate(sc_instance_t *c)
 {
     const sc_model_rows_t *const o = &c->rows;
     static const sc_real_t Ga[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
@@ -223,7 +223,7 @@ static sc_status_t propagate(sc_instance_t *c)
  * temperature terms cannot be modelled: the interval only propagates,
  * counted at the latch as no_temperature), 2 while the magnitude is
  * deferred, else 3 (with rows.r3_mg2 set by sc_model_magnitude). */
-static int components(sc_instance_t *c)
+SC_SMALL static int components(sc_instance_t *c)
 {
     sc_real_t Pt[4];
     int n = 3;
@@ -238,7 +238,7 @@ static int components(sc_instance_t *c)
 }
 
 /* The innovation statistics of the health checks. */
-static void health_stats(sc_instance_t *c, int i, sc_real_t nu, sc_real_t s)
+SC_SMALL static void health_stats(sc_instance_t *c, int i, sc_real_t nu, sc_real_t s)
 {
     const sc_real_t clip = (sc_real_t)SC_HEALTH_MEAN_CLIP;
     sc_real_t q = nu * nu / s;
@@ -254,7 +254,7 @@ static void health_stats(sc_instance_t *c, int i, sc_real_t nu, sc_real_t s)
 }
 
 /* The gated scalar updates. */
-static void measure(sc_instance_t *c, int nmeas)
+SC_SMALL static void measure(sc_instance_t *c, int nmeas)
 {
     const sc_model_rows_t *const o = &c->rows;
     int i;
@@ -345,7 +345,7 @@ SC_COLD static void check_health(sc_instance_t *c)
     }
 }
 
-sc_status_t sc_cycle_run(sc_instance_t *c)
+SC_SMALL sc_status_t sc_cycle_run(sc_instance_t *c)
 {
     sc_real_t x_applied[NS], dx[2];
     sc_status_t st;

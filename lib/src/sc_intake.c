@@ -109,24 +109,21 @@ SC_COLD static int64_t jump(sc_intake_t *in, sc_counters_t *cnt, int64_t utime_u
     return in->last_utime_us + expect; /* the sequence's time */
 }
 
-sc_status_t sc_intake_check(sc_intake_t *in, const sc_config_t *cfg, sc_counters_t *cnt,
-                            int64_t utime_us, int32_t seq,
-                            const int32_t dth[3], const int32_t dv[3], uint32_t status,
-                            sc_intake_verdict_t *v)
+SC_COLD static sc_intake_kind_t check_general(sc_intake_t *in, const sc_config_t *cfg,
+                                         sc_counters_t *cnt, int64_t utime_us, int32_t seq,
+                                         const int32_t dth[3], const int32_t dv[3],
+                                         uint32_t status, sc_intake_verdict_t *v)
 {
     int64_t step = 0, t_us = utime_us;
     int32_t dseq = 1;
-    int jumped = 0, i;
-    v->first = 0;
-    v->bridge_n = 0;
-    v->restart = 0;
+    int jumped = 0;
+    sc_intake_kind_t kind = SC_INTAKE_PLAIN;
     v->dt_us = 0;
-    cnt->samples++;
     if (in->have_last) {
         dseq = (int32_t)((uint32_t)seq - (uint32_t)in->last_seq);
         if (dseq == 0) {
             cnt->rej_duplicate++;
-            return SC_E_REJECTED;
+            return SC_INTAKE_REJECTED;
         }
         step = sc_time_diff_us(utime_us, in->last_utime_us);
         jumped = dseq > 0 && (step < -SC_TIME_JUMP_US
@@ -136,23 +133,25 @@ sc_status_t sc_intake_check(sc_intake_t *in, const sc_config_t *cfg, sc_counters
             if (dseq > 0) {
                 in->rej_since_good++; /* its slot is rejected, not lost */
             }
-            return SC_E_REJECTED;
+            return SC_INTAKE_REJECTED;
         }
     }
     if ((status & (SC_IMU_GYRO_SAT | SC_IMU_ACC_SAT | SC_IMU_FAULT)) != 0u) {
         cnt->rej_status++;
         in->rej_since_good++;
-        return SC_E_REJECTED; /* counted; the next good sample bridges it */
+        return SC_INTAKE_REJECTED; /* counted; the next good sample bridges it */
     }
     if (absurd(in, dth, dv) != 0) {
         cnt->rej_range++;
         in->rej_since_good++;
-        return SC_E_REJECTED;
+        return SC_INTAKE_REJECTED;
     }
     v->prev_utime_us = in->last_utime_us;
+    v->bridge_n = 0;
+    v->restart = 0;
     if (!in->have_last) {
         in->have_last = true;
-        v->first = 1; /* its period is unknown: it only starts the clock */
+        kind = SC_INTAKE_FIRST; /* its period is unknown: it only starts the clock */
     } else {
         if (jumped) {
             t_us = jump(in, cnt, utime_us, dseq);
@@ -162,18 +161,50 @@ sc_status_t sc_intake_check(sc_intake_t *in, const sc_config_t *cfg, sc_counters
         }
         if (dseq > 1) {
             gap(in, cfg, cnt, dth, dv, step, dseq, v);
+            kind = SC_INTAKE_GAP;
         }
         v->dt_us = sample_period(in, cnt, step, dseq);
     }
-    in->last_seq = seq;
     in->last_utime_us = t_us;
+    return kind;
+}
+
+/* The accepted sample's state: it becomes the last good one. */
+static void take(sc_intake_t *in, sc_counters_t *cnt, int32_t seq, const int32_t dth[3],
+                 const int32_t dv[3])
+{
+    int i;
+    in->last_seq = seq;
     in->rej_since_good = 0;
     for (i = 0; i < 3; i++) {
         in->last_dth[i] = dth[i];
         in->last_dv[i] = dv[i];
     }
     cnt->used++;
-    return SC_OK;
+}
+
+sc_intake_kind_t sc_intake_check(sc_intake_t *in, const sc_config_t *cfg, sc_counters_t *cnt,
+                                 int64_t utime_us, int32_t seq, const int32_t dth[3],
+                                 const int32_t dv[3], uint32_t status, sc_intake_verdict_t *v)
+{
+    const int32_t expect = in->nominal_dt_us;
+    const int64_t step = sc_time_diff_us(utime_us, in->last_utime_us);
+    sc_intake_kind_t kind;
+    cnt->samples++;
+    if (in->have_last && (uint32_t)seq - (uint32_t)in->last_seq == 1u
+        && step >= (int64_t)(expect / 2) && step <= (int64_t)(expect + expect / 2)
+        && status == 0u && absurd(in, dth, dv) == 0) {
+        v->dt_us = (int32_t)step;
+        in->last_utime_us = utime_us;
+        in->jump_run = 0u;
+        take(in, cnt, seq, dth, dv);
+        return SC_INTAKE_PLAIN;
+    }
+    kind = check_general(in, cfg, cnt, utime_us, seq, dth, dv, status, v);
+    if (kind != SC_INTAKE_REJECTED) {
+        take(in, cnt, seq, dth, dv);
+    }
+    return kind;
 }
 
 /* ------------------------------------------------------ rest detection */

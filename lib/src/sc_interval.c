@@ -12,7 +12,7 @@ static sc_real_t acc_split(const sc_instance_t *c)
     return (sc_real_t)c->cfg.filter_period_us * SC_R(0.5e-6);
 }
 
-static void query_temps(sc_instance_t *c, int64_t t_us, sc_model_temps_t *t)
+SC_SMALL static void query_temps(sc_instance_t *c, int64_t t_us, sc_model_temps_t *t)
 {
     sc_thermal_out_t o;
     int i;
@@ -38,7 +38,7 @@ static void query_temps(sc_instance_t *c, int64_t t_us, sc_model_temps_t *t)
 
 /* Compensation for the interval starting at t_us (temperatures predicted
  * to the middle of the interval). */
-static sc_status_t start_interval(sc_instance_t *c, int64_t t_us)
+SC_SMALL static sc_status_t start_interval(sc_instance_t *c, int64_t t_us)
 {
     sc_status_t st;
     query_temps(c, t_us + c->cfg.filter_period_us / 2, &c->temps);
@@ -145,7 +145,7 @@ SC_COLD void sc_interval_realign(sc_instance_t *c)
  * amount applied is the mean itself, which nothing changes until the latched
  * interval's sc_step subtracts it (no copy is kept); only a refused
  * attitude correction is remembered. */
-static void apply_feedback(sc_instance_t *c)
+SC_SMALL static void apply_feedback(sc_instance_t *c)
 {
     sc_real_t xr[3];
     int i;
@@ -215,7 +215,7 @@ sc_status_t sc_interval_integrate(sc_instance_t *c, const int32_t dth[3], const 
     return SC_OK;
 }
 
-void sc_interval_close(sc_instance_t *c, int64_t t_us)
+SC_SMALL void sc_interval_close(sc_instance_t *c, int64_t t_us)
 {
     sc_strapdown_interval_t iv;
     if (c->pending != 0) {

@@ -283,7 +283,7 @@ void sc_model_acc_sample(sc_model_acc_t *a, const sc_real_t C[9],
  * linear over the interval: exact for that, within (1/4N^2) of the
  * moment's slope part for N samples, and at 10 deg/s the curvature of C'
  * over one 0.1 s interval is 1.5e-4 of it. */
-static void halves_to_moment(sc_real_t *S1, sc_real_t *S2, int len, sc_real_t w1,
+SC_SMALL static void halves_to_moment(sc_real_t *S1, sc_real_t *S2, int len, sc_real_t w1,
                              sc_real_t w2)
 {
     int k;
@@ -294,7 +294,7 @@ static void halves_to_moment(sc_real_t *S1, sc_real_t *S2, int len, sc_real_t w1
     }
 }
 
-sc_status_t sc_model_acc_finish(sc_model_acc_t *a)
+SC_SMALL sc_status_t sc_model_acc_finish(sc_model_acc_t *a)
 {
     sc_real_t w1, w2;
     const sc_real_t T = a->T, T1 = a->T1, T2 = a->T - a->T1;
@@ -323,7 +323,7 @@ sc_status_t sc_model_acc_finish(sc_model_acc_t *a)
 
 /* col[r] = sum_l S[3*(3l+j)+r] M[l][i] : the column of a (l, j) sum
  * pushed through the compensation matrix M for sensor axis i. */
-static void through_m(const sc_real_t S[27], const sc_real_t M[9], int i, int j,
+SC_SMALL static void through_m(const sc_real_t S[27], const sc_real_t M[9], int i, int j,
                       sc_real_t col[3])
 {
     int l, r;
@@ -339,7 +339,7 @@ static void through_m(const sc_real_t S[27], const sc_real_t M[9], int i, int j,
 }
 
 /* col[r] = sum_l G0[r][l] M[l][i] */
-static void g0_through_m(const sc_real_t G0[9], const sc_real_t M[9], int i, sc_real_t col[3])
+SC_SMALL static void g0_through_m(const sc_real_t G0[9], const sc_real_t M[9], int i, sc_real_t col[3])
 {
     int r;
     for (r = 0; r < 3; r++) {
@@ -349,7 +349,7 @@ static void g0_through_m(const sc_real_t G0[9], const sc_real_t M[9], int i, sc_
 
 /* Sets the gyro-driven column of state k: attitude rows of F (b, rad per SI
  * unit) and the half-interval correction of H (bt = tau-weighted sum). */
-static void put_gyro(sc_model_rows_t *o, int k, const sc_real_t b[3], const sc_real_t bt[3],
+SC_SMALL static void put_gyro(sc_model_rows_t *o, int k, const sc_real_t b[3], const sc_real_t bt[3],
                      sc_real_t T, sc_real_t g_mg_per_rad)
 {
     const sc_real_t s = si(k);
@@ -365,7 +365,7 @@ static void put_gyro(sc_model_rows_t *o, int k, const sc_real_t b[3], const sc_r
     o->H[1 * NS + k] += g_mg_per_rad * bh[0];
 }
 
-sc_status_t sc_model_build(const sc_model_acc_t *a, const sc_comp_t *c,
+SC_SMALL sc_status_t sc_model_build(const sc_model_acc_t *a, const sc_comp_t *c,
                            const sc_model_temps_t *t, const sc_model_env_t *env,
                            const sc_real_t dv_ref[3], sc_model_rows_t *o)
 {

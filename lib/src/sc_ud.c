@@ -146,7 +146,7 @@ SC_COLD sc_status_t sc_ud_variance(const sc_ud_t *ud, int k, sc_real_t *var)
 /* One step of the alpha recursion for column j (pass 1): k_j, d_j', and
  * alpha_{j-1} -> alpha_j. Returns 0 if d_j is not a finite positive number or
  * d_j' underflows to 0. */
-static int bierman_step(sc_real_t dj, sc_real_t fj, sc_real_t *alpha, sc_real_t *kj, sc_real_t *dnj)
+SC_SMALL static int bierman_step(sc_real_t dj, sc_real_t fj, sc_real_t *alpha, sc_real_t *kj, sc_real_t *dnj)
 {
     const sc_real_t gj = dj * fj;
     const sc_real_t an = *alpha + gj * fj;
@@ -157,7 +157,7 @@ static int bierman_step(sc_real_t dj, sc_real_t fj, sc_real_t *alpha, sc_real_t 
     return sc_isfinite(dj) && *dnj > SC_R(0.0);
 }
 
-sc_status_t sc_ud_bierman_update(sc_ud_t *ud, sc_real_t *x, const sc_real_t *h,
+SC_SMALL sc_status_t sc_ud_bierman_update(sc_ud_t *ud, sc_real_t *x, const sc_real_t *h,
                                  sc_real_t z, sc_real_t r, sc_real_t gate,
                                  sc_real_t *nu, sc_real_t *s)
 {
@@ -364,7 +364,7 @@ SC_COLD sc_status_t sc_ud_mwgs(sc_real_t *w, int rows, int cols, const sc_real_t
  * is loaded once for three multiply-adds (m = 3 here). The rows are staged
  * column-major (top[J*m + i]) so that committing C is a contiguous copy.
  */
-static sc_real_t top_rows_of_phi_u(const sc_real_t *phi_top, int m, int n,
+SC_SMALL static sc_real_t top_rows_of_phi_u(const sc_real_t *phi_top, int m, int n,
                                    const sc_real_t *u, sc_real_t *top)
 {
     sc_real_t check = SC_R(0.0); /* v - v: 0 for finite v, NaN otherwise */
@@ -397,7 +397,7 @@ static sc_real_t top_rows_of_phi_u(const sc_real_t *phi_top, int m, int n,
     return check;
 }
 
-sc_status_t sc_ud_time_update_structured(sc_ud_t *ud, int m, const sc_real_t *phi_top,
+SC_SMALL sc_status_t sc_ud_time_update_structured(sc_ud_t *ud, int m, const sc_real_t *phi_top,
                                          int r, const sc_real_t *Ga, const sc_real_t *q,
                                          sc_ud_struct_ws_t *ws)
 {
@@ -644,7 +644,7 @@ SC_COLD sc_status_t sc_ud_reset_leading(sc_ud_t *ud, int k, const sc_real_t *var
 
 
 
-sc_status_t sc_ud_cov_leading(const sc_ud_t *ud, int k, sc_real_t *P)
+SC_SMALL sc_status_t sc_ud_cov_leading(const sc_ud_t *ud, int k, sc_real_t *P)
 {
     sc_real_t s00, s01 = SC_R(0.0), s11 = SC_R(0.0);
     int m, base;
