@@ -66,6 +66,41 @@ static void parameters(FILE *f, const hs_unit_t *u, const sc_result_t *r)
     fputs("     ],\n", f);
 }
 
+/* The parameter groups a unit's result does not estimate, and why. */
+static void not_estimated(FILE *f, const sc_result_t *r)
+{
+    static const struct {
+        uint32_t bit;
+        const char *name;
+    } k_groups[] = {
+        {SC_GROUP_ACC_BIAS, "acc.bias"}, {SC_GROUP_ACC_GAMMA, "acc.gamma"},
+        {SC_GROUP_GYRO_BIAS, "gyro.bias"}, {SC_GROUP_GYRO_THETA, "gyro.theta"},
+        {SC_GROUP_ACC_BIAS_TC, "acc.bias_tc"}, {SC_GROUP_ACC_SCALE_TC, "acc.scale_tc"},
+        {SC_GROUP_GYRO_BIAS_TC, "gyro.bias_tc"}, {SC_GROUP_GYRO_SCALE_TC, "gyro.scale_tc"},
+        {SC_GROUP_GYRO_BIAS_TDOT, "gyro.bias_tdot"},
+#if SC_WITH_LEVER
+        {SC_GROUP_LEVER, "lever"},
+#endif
+#if SC_WITH_GSENS
+        {SC_GROUP_GYRO_GSENS, "gyro.gsens"},
+#endif
+    };
+    size_t i;
+    int first = 1;
+    fputs("     \"not_estimated\": [", f);
+    for (i = 0; i < sizeof k_groups / sizeof k_groups[0]; i++) {
+        const char *why = (r->groups_fixed & k_groups[i].bit) != 0u ? "fixed by the configuration"
+                          : (r->groups_unobserved & k_groups[i].bit) != 0u ? "no temperature reading"
+                                                                            : NULL;
+        if (why != NULL) {
+            fprintf(f, "%s{\"group\": \"%s\", \"reason\": \"%s\"}", first ? "" : ", ",
+                    k_groups[i].name, why);
+            first = 0;
+        }
+    }
+    fputs("],\n", f);
+}
+
 static void counters(FILE *f, const sc_counters_t *c)
 {
     fprintf(f,
@@ -112,6 +147,7 @@ static void unit(FILE *f, const hs_units_t *t, const hs_unit_t *u, const sc_resu
     fputs(", \"gravity\": ", f);
     num(f, u->stream.gravity, 17);
     fputs("},\n", f);
+    not_estimated(f, r);
     counters(f, c);
     fprintf(f,
             "     \"intake\": {\"imu_messages\": %ld, \"seq_lost\": %ld, \"imu_rejected\": %ld, "

@@ -104,8 +104,16 @@ static void unit_report(FILE *f, const hs_units_t *t, const hs_unit_t *u)
             r.health == SC_HEALTH_DIVERGED       ? ": do not use this result"
             : r.health == SC_HEALTH_INCONSISTENT ? ": estimates may be off by more than their sigmas"
             : r.health == SC_HEALTH_RECOVERING   ? ": re-inflated recently"
+            : r.health == SC_HEALTH_NOT_STARTED  ? ": never aligned, nothing learned"
+            : r.health == SC_HEALTH_NO_MEASUREMENT ? ": no measurement used, nothing learned"
+            : r.health == SC_HEALTH_NUMERIC_ERROR ? ": a filter operation failed, do not use"
                                                  : "",
             c->reinflations, c->innov_biased, (double)r.nis);
+    if (r.groups_unobserved != 0u) {
+        fprintf(f, "  NOT ESTIMATED: the temperature groups (bias_tc, scale_tc, bias_tdot): "
+                   "no temperature reading in %u of %u cycles; held at their a priori\n",
+                c->no_temperature, c->cycles);
+    }
     if (u->config_changes > 0) {
         fprintf(f, "  WARNING: %ld imu_config_t differed from the first one (ignored)\n",
                 u->config_changes);

@@ -311,14 +311,15 @@ static void test_faults_are_counted_and_the_result_stays_consistent(void **state
     assert_true(worst < 4.5);
 }
 
-/* A unit whose temperature sensors are all dead cannot have its temperature
- * terms modelled: no estimate is taken (no false confidence), and every
- * cycle is counted. */
-static void test_dead_temperature_sensors_give_no_false_confidence(void **state)
+/* A unit whose temperature sensors are all dead from the start is a unit
+ * without a temperature sensor: its temperature terms cannot be modelled,
+ * so those groups keep their a priori (no false confidence, reported as not
+ * estimated), and everything else is measured. */
+static void test_dead_temperature_sensors_fix_the_temperature_groups(void **state)
 {
     sc_sim_config_t s;
     sc_config_t c;
-    double worst = 1.0;
+    double worst_t = 1.0, best_other = 1.0;
     int i;
     (void)state;
     setup_run(SC_GRADE_NAV, 0, 4, &s, &c);
@@ -327,16 +328,22 @@ static void test_dead_temperature_sensors_give_no_false_confidence(void **state)
     assert_int_equal(run_sim(&s, &c, &g_out), 0);
     assert_true(g_out.res.counters.cycles > 20000);
     assert_int_equal(g_out.res.counters.no_temperature, g_out.res.counters.cycles);
-    assert_int_equal(g_out.res.counters.meas_used, 0);
+    assert_true(g_out.res.counters.meas_used > 2 * g_out.res.counters.cycles);
+    assert_int_equal(g_out.res.groups_unobserved, SC_GROUP_TEMPERATURE);
     for (i = 0; i < SC_N_PARAMS; i++) {
+        const int k = SC_N_NAV + i;
         const double r = g_out.sigma0[i] / g_out.sigma[i];
-        if (r > worst) {
-            worst = r;
+        if (k >= SC_X_ACC_BIAS_TC && k < SC_X_END_BASE) {
+            worst_t = r > worst_t ? r : worst_t;
+        } else {
+            best_other = r > best_other ? r : best_other;
         }
     }
-    printf("    all temperature channels dead: %u cycles propagated only, largest sigma0/sigma %.4f\n",
-           g_out.res.counters.no_temperature, worst);
-    assert_true(worst < 1.0001);
+    printf("    all temperature channels dead: %u cycles measured at t_ref, temperature groups "
+           "largest sigma0/sigma %.4f, the others up to %.0f\n",
+           g_out.res.counters.no_temperature, worst_t, best_other);
+    assert_true(worst_t < 1.0001);
+    assert_true(best_other > 10.0);
 }
 
 /* Checkpoint mid-run, restore into wiped memory, continue: the result is
@@ -592,7 +599,7 @@ int main(void)
         cmocka_unit_test(test_checkpoint_corrupted_or_truncated_is_refused),
         cmocka_unit_test(test_bad_samples_rejected_and_counted),
         cmocka_unit_test(test_faults_are_counted_and_the_result_stays_consistent),
-        cmocka_unit_test(test_dead_temperature_sensors_give_no_false_confidence),
+        cmocka_unit_test(test_dead_temperature_sensors_fix_the_temperature_groups),
         cmocka_unit_test(test_degenerate_profiles_do_not_separate_bias_tdot),
         cmocka_unit_test(test_heading_uncertainty_of_gyrocompassing_keeps_gyro_biases_consistent),
         cmocka_unit_test(test_float_and_double_agree_with_golden),

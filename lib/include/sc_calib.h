@@ -65,6 +65,9 @@
 #define SC_GROUP_GYRO_GSENS 0x200u
 #define SC_GROUP_LEVER 0x400u
 #define SC_GROUP_ALL 0x7FFu
+/* the groups that need a temperature (its value or its rate) */
+#define SC_GROUP_TEMPERATURE (SC_GROUP_ACC_BIAS_TC | SC_GROUP_ACC_SCALE_TC | SC_GROUP_GYRO_BIAS_TC \
+                              | SC_GROUP_GYRO_SCALE_TC | SC_GROUP_GYRO_BIAS_TDOT)
 
 typedef struct {
     sc_grade_t grade;           /* nominal a priori model (docs/MODEL.md) */
@@ -124,7 +127,11 @@ typedef struct {
     uint32_t meas_deferred;     /* |f| - g components left out while second order (see sc_step) */
     uint32_t numeric_errors;    /* filter operations refused (health) */
     uint32_t temp_substituted;  /* cycles where a temperature channel was substituted */
-    uint32_t no_temperature;    /* cycles without any valid temperature: propagated only */
+    uint32_t no_temperature;    /* cycles without any valid temperature: propagated
+                                   only, unless the unit has no temperature sensor
+                                   (none ever valid, or every channel stuck): then
+                                   measured at t_ref, the temperature groups
+                                   unobserved (sc_result_t.groups_unobserved) */
     uint32_t reinflations;      /* covariance re-inflated or frame states reset (health) */
     uint32_t innov_biased;      /* episodes of biased innovations (health) */
 } sc_counters_t;
@@ -175,6 +182,10 @@ typedef struct {
     sc_counters_t counters;
     sc_health_t health;
     sc_real_t nis;                  /* mean nu^2/s over the recent measurements (expected 1) */
+    uint32_t groups_fixed;          /* SC_GROUP_* held at their a priori by the configuration */
+    uint32_t groups_unobserved;     /* SC_GROUP_* the run could not estimate: the
+                                       temperature groups when no cycle had a
+                                       temperature (no sensor) */
     sc_thermal_stats_t thermal;
 } sc_result_t;
 

@@ -45,8 +45,11 @@ typedef struct {
     sc_comp_t comp;
     sc_model_temps_t temps;
     bool temps_substituted;
-    bool temps_missing;
+    bool temps_missing;             /* no valid temperature: propagate only */
     bool temps_missing_latched;
+    bool temps_absent;              /* no temperature sensor (none ever valid,
+                                       or all stuck): measured at t_ref, the
+                                       temperature groups unobserved */
     sc_model_acc_t acc;
     int64_t interval_start_us;
     sc_real_t duration_s;           /* time covered by integrated samples */

@@ -177,6 +177,7 @@ typedef struct {
     uint8_t valid;              /* bit i: channel i's own estimate is valid */
     uint8_t substituted;        /* bit i: channel i holds a substitute */
     uint8_t stuck;              /* bit i: channel i is declared stuck */
+    uint8_t ever;               /* bit i: channel i has had an estimate */
 } sc_thermal_out_t;
 
 /* Predicted steady-state behaviour of a configuration (continuous-time

@@ -17,16 +17,23 @@ SC_SMALL static void query_temps(sc_instance_t *c, int64_t t_us, sc_model_temps_
     sc_thermal_out_t o;
     int i;
     if (sc_thermal_query(&c->thermal, t_us, &o) != SC_OK) {
-        /* no valid temperature yet: the reference temperature, counted */
+        /* no valid temperature: the reference temperature, counted. With no
+         * sensor at all (no channel ever valid, or every channel stuck: a
+         * unit without one sends a constant) the temperature terms' columns
+         * vanish at dT = 0, dT/dt = 0, so those groups keep their a priori
+         * and everything else is measured; a sensor that was there and is
+         * lost leaves terms that cannot be modelled: propagate only. */
         for (i = 0; i < 3; i++) {
             t->dT_a[i] = SC_R(0.0);
             t->dT_g[i] = SC_R(0.0);
             t->Tdot_g[i] = SC_R(0.0);
         }
-        c->temps_missing = true;
+        c->temps_absent = o.ever == 0u || o.stuck == (uint8_t)SC_THERMAL_ALL_MASK;
+        c->temps_missing = !c->temps_absent;
         c->temps_substituted = false;
         return;
     }
+    c->temps_absent = false;
     for (i = 0; i < 3; i++) {
         t->dT_a[i] = o.temp_c[i] - c->cfg.t_ref_c;
         t->dT_g[i] = o.temp_c[3 + i] - c->cfg.t_ref_c;
@@ -243,7 +250,7 @@ SC_SMALL void sc_interval_close(sc_instance_t *c, int64_t t_us)
     c->u_hat_latched[1] = c->u_hat[1];
     c->u_hat_latched[2] = c->u_hat[2];
     c->temps_missing_latched = c->temps_missing;
-    if (c->temps_missing) {
+    if (c->temps_missing || c->temps_absent) {
         c->cnt.no_temperature++;
     } else if (c->temps_substituted) {
         c->cnt.temp_substituted++;

@@ -89,6 +89,10 @@ SC_COLD sc_status_t sc_get_result(const sc_calib_t *cal, sc_result_t *r)
     r->counters = c->cnt;
     r->nis = c->nis;
     r->health = health_of(c);
+    r->groups_fixed = ~c->cfg.groups & SC_GROUP_ALL;
+    if (c->cnt.cycles > 0u && c->cnt.no_temperature == c->cnt.cycles && c->temps_absent) {
+        r->groups_unobserved = c->cfg.groups & SC_GROUP_TEMPERATURE;
+    }
     return sc_thermal_get_stats(&c->thermal, &r->thermal);
 }
 

@@ -289,6 +289,9 @@ SC_COLD sc_status_t sc_thermal_query(const sc_thermal_t *th, int64_t t_us, sc_th
         if ((th->ch[i].flags & F_STUCK) != 0u) {
             out->stuck = u8(out->stuck | (1u << (unsigned)i));
         }
+        if ((th->ch[i].flags & F_EVER) != 0u) {
+            out->ever = u8(out->ever | (1u << (unsigned)i));
+        }
     }
     if (!(th->flags & G_STARTED)) {
         return SC_E_STATE;

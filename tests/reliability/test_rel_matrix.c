@@ -539,8 +539,10 @@ static void test_H05_compensate_refuses_a_nan_lsb(void **state)
 }
 
 /* Health is never ok when nothing was learned: a unit that never came to
- * rest (rotating at 5 deg/s) is not_started; a running filter without any
- * temperature reading (it only propagates) is no_measurement. */
+ * rest (rotating at 5 deg/s) is not_started; a running filter whose
+ * temperature sensor was lost (so it only propagates) is no_measurement.
+ * Without any temperature sensor the filter still measures (the
+ * temperature groups reported unobserved). */
 static void test_H06_health_says_when_nothing_was_learned(void **state)
 {
     sc_result_t r;
@@ -564,9 +566,50 @@ static void test_H06_health_says_when_nothing_was_learned(void **state)
     }
     assert_int_equal(sc_get_result(&A.c, &r), SC_OK);
     assert_true(r.counters.cycles > 0u);
+    assert_true(r.counters.meas_used > 0u);
+    assert_int_equal(r.counters.no_temperature, r.counters.cycles);
+    assert_int_equal(r.groups_unobserved, SC_GROUP_TEMPERATURE);
+    api_start(); /* temperatures for 5 s, then the sensor is lost before the alignment */
+    api_run(500);
+    for (k = 0; k < 3000; k++) {
+        A.t += 10000;
+        A.seq++;
+        assert_int_equal(api_push(A.t, A.seq, A.th, A.dv, 0u), SC_OK);
+    }
+    assert_int_equal(sc_get_result(&A.c, &r), SC_OK);
+    assert_true(r.counters.cycles > 0u);
     assert_int_equal(r.counters.meas_used, 0);
     assert_int_equal(r.health, SC_HEALTH_NO_MEASUREMENT);
     assert_string_equal(sc_health_str(r.health), "no_measurement");
+}
+
+/* A unit that sends a constant temperature (it has no sensor) is declared
+ * stuck after stuck_us; that is no reason to stop measuring: the
+ * temperature terms are held, everything else goes on. */
+static void test_H07_constant_temperature_never_stops_the_measurements(void **state)
+{
+    sc_result_t r;
+    uint32_t used_at_20s = 0;
+    int k;
+    (void)state;
+    api_start();
+    for (k = 1; k <= 6000; k++) {
+        A.t += 10000;
+        A.seq++;
+        assert_int_equal(api_push(A.t, A.seq, A.th, A.dv, 0u), SC_OK);
+        if (k % 10 == 0) {
+            (void)sc_push_temperature(&A.c, A.t, A.temp, 0u); /* stuck: rejected, counted */
+        }
+        if (k == 2000) {
+            used_at_20s = api_cnt()->meas_used;
+        }
+    }
+    assert_int_equal(sc_get_result(&A.c, &r), SC_OK);
+    printf("    constant temperature: stuck %u, used %u (%u at 20 s), health %s\n", r.thermal.stuck_events, r.counters.meas_used, used_at_20s, sc_health_str(r.health));
+    assert_true(r.thermal.stuck_events >= 6u);
+    assert_true(r.counters.meas_used > used_at_20s + 3u * 300u); /* 40 s more, measured */
+    assert_int_equal(r.health, SC_HEALTH_OK);
+    assert_healthy(&A.c);
 }
 
 /* ------------------------------------- rows S: the simulator, a short plan */
@@ -894,6 +937,7 @@ int main(void)
         cmocka_unit_test(test_H04_unusable_configurations_are_refused),
         cmocka_unit_test(test_H05_compensate_refuses_a_nan_lsb),
         cmocka_unit_test(test_H06_health_says_when_nothing_was_learned),
+        cmocka_unit_test(test_H07_constant_temperature_never_stops_the_measurements),
         cmocka_unit_test(test_S01_clean_short_plan_reference),
         cmocka_unit_test(test_S02_random_loss_is_bridged_and_consistent),
         cmocka_unit_test(test_S03_loss_bursts_realign_and_stay_consistent),
