@@ -84,9 +84,11 @@
 #define SC_COUNT_LIMIT_MAX SC_R(2.1e9)
 
 /* Rest detection (sc_intake.h): blocks of 1/SC_REST_BLOCKS_PER_S s; a block
- * is at rest when its mean rate is below SC_REST_RATE_RAD_S (0.5 deg/s),
- * its |f| within SC_REST_G_TOL g of gravity and its mean f within
- * SC_REST_JITTER g of the previous block's. */
+ * is at rest when its mean rate is below SC_REST_RATE_RAD_S (0.5 deg/s)
+ * plus SC_REST_SIGMAS a priori gyro bias sigmas, its |f| within
+ * SC_REST_G_TOL g of gravity plus SC_REST_SIGMAS a priori accelerometer
+ * bias and scale sigmas, and its mean f within SC_REST_JITTER g of the
+ * run's first block. */
 #ifndef SC_REST_BLOCKS_PER_S
 #define SC_REST_BLOCKS_PER_S SC_R(10.0)
 #endif
@@ -95,6 +97,9 @@
 #endif
 #ifndef SC_REST_G_TOL
 #define SC_REST_G_TOL SC_R(0.05)
+#endif
+#ifndef SC_REST_SIGMAS
+#define SC_REST_SIGMAS SC_R(4.0)
 #endif
 #ifndef SC_REST_JITTER
 #define SC_REST_JITTER SC_R(0.01)

@@ -18,9 +18,13 @@
  * the nominal period used instead).
  *
  * Rest detection works on blocks of `block_len` samples (0.1 s). A block is
- * at rest when its mean rate is below rate_thr, its mean specific force
- * within g_tol of gravity, and its mean specific force differs from the
- * previous block's by less than jitter_thr. Once `blocks_needed`
+ * at rest when its mean rate is below rate_thr and its |f| within g_tol of
+ * gravity (both from what the a priori errors allow: SC_REST_SIGMAS of the
+ * gyro bias on the rate, of the accelerometer bias and scale on |f|, so a
+ * unit with a large turn-on bias still aligns), and its mean specific force
+ * stays within jitter_thr of the run's first block (so a slow rotation,
+ * whose mean rate may look like a bias, is not rest: at 1 deg/s about a
+ * horizontal axis f turns by 17 mg in a second). Once `blocks_needed`
  * consecutive blocks are at rest, the integer sums of the run give the mean
  * raw rate and specific force exactly (int64 counts) for the alignment.
  *
@@ -98,7 +102,7 @@ typedef struct {
     int32_t blk_n;
     int32_t run_blocks;
     int32_t run_samples;
-    sc_real_t prev_f[3];
+    sc_real_t ref_f[3];              /* mean specific force of the run's first block */
     int32_t has_prev;
 } sc_rest_t;
 

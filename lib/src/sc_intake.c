@@ -1,6 +1,7 @@
 /* sc_intake.c - sample checks and rest detection (see sc_intake.h). */
 #include <string.h>
 #include "sc_intake.h"
+#include "sc_params.h"
 #include "sc_math.h"
 #include "sc_attr.h"
 
@@ -217,8 +218,15 @@ SC_COLD void sc_rest_cfg_from(const sc_config_t *cfg, sc_rest_cfg_t *rc)
     }
     rc->blocks_needed = (int32_t)((sc_real_t)cfg->align_s * cfg->sample_rate_hz
                                   / (sc_real_t)rc->block_len + SC_R(0.5));
-    rc->rate_thr = SC_REST_RATE_RAD_S;
-    rc->g_tol = SC_REST_G_TOL * cfg->gravity;
+    {
+        /* what the a priori errors allow a unit at rest to show: its gyro
+         * bias on the rate, its bias and scale errors on |f| */
+        const sc_real_t sb = cfg->sigma0[SC_X_GYRO_BIAS] * sc_state_info(SC_X_GYRO_BIAS)->si_per_unit;
+        const sc_real_t sa = cfg->sigma0[SC_X_ACC_BIAS] * sc_state_info(SC_X_ACC_BIAS)->si_per_unit;
+        const sc_real_t ss = cfg->sigma0[SC_X_ACC_GAMMA] * sc_state_info(SC_X_ACC_GAMMA)->si_per_unit;
+        rc->rate_thr = SC_REST_RATE_RAD_S + SC_REST_SIGMAS * sb;
+        rc->g_tol = SC_REST_G_TOL * cfg->gravity + SC_REST_SIGMAS * (sa + ss * cfg->gravity);
+    }
     rc->jitter_thr = SC_REST_JITTER * cfg->gravity;
     rc->gravity = cfg->gravity;
     rc->dtheta_lsb = cfg->dtheta_lsb;
@@ -270,12 +278,12 @@ SC_COLD sc_status_t sc_rest_push(sc_rest_t *a, const int32_t dtheta[3], const in
         for (i = 0; i < 3; i++) {
             w[i] = (sc_real_t)a->blk_dth[i] * a->cfg.dtheta_lsb / T;
             f[i] = (sc_real_t)a->blk_dv[i] * a->cfg.dv_lsb / T;
-            d[i] = f[i] - a->prev_f[i];
+            d[i] = f[i] - a->ref_f[i];
         }
         fn = sc_vec3_norm(f);
         still = sc_vec3_norm(w) < a->cfg.rate_thr
                 && sc_fabs(fn - a->cfg.gravity) < a->cfg.g_tol
-                && (!a->has_prev || sc_vec3_norm(d) < a->cfg.jitter_thr);
+                && (!a->has_prev || a->run_blocks == 0 || sc_vec3_norm(d) < a->cfg.jitter_thr);
         if (still) {
             for (i = 0; i < 3; i++) {
                 a->run_dth[i] += a->blk_dth[i];
@@ -284,13 +292,15 @@ SC_COLD sc_status_t sc_rest_push(sc_rest_t *a, const int32_t dtheta[3], const in
             a->run_samples += a->blk_n;
             a->run_blocks++;
         } else {
+            /* a new run starts at this block: its specific force is the
+             * reference every later block of the run must stay close to */
             (void)memset(a->run_dth, 0, sizeof a->run_dth);
             (void)memset(a->run_dv, 0, sizeof a->run_dv);
             a->run_samples = 0;
             a->run_blocks = 0;
-        }
-        for (i = 0; i < 3; i++) {
-            a->prev_f[i] = f[i];
+            for (i = 0; i < 3; i++) {
+                a->ref_f[i] = f[i];
+            }
         }
         a->has_prev = 1;
         (void)memset(a->blk_dth, 0, sizeof a->blk_dth);

@@ -549,7 +549,7 @@ static void test_H06_health_says_when_nothing_was_learned(void **state)
     int k;
     (void)state;
     api_start();
-    A.th[0] = 873; /* 5 deg/s about x */
+    A.th[0] = 8727; /* 5 deg/s about x */
     for (k = 0; k < 3000; k++) {
         A.t += 10000;
         A.seq++;
@@ -610,6 +610,69 @@ static void test_H07_constant_temperature_never_stops_the_measurements(void **st
     assert_true(r.counters.meas_used > used_at_20s + 3u * 300u); /* 40 s more, measured */
     assert_int_equal(r.health, SC_HEALTH_OK);
     assert_healthy(&A.c);
+}
+
+/* Rest detection from what the a priori errors allow: with a priori sigmas
+ * of a low-cost unit (gyro bias 2 deg/s, accelerometer bias 30 mg, scale
+ * 3 %), a unit at rest with a 4 deg/s gyro bias and a 10 % accelerometer
+ * scale error aligns; the same configuration never calls a 2 deg/s
+ * rotation about a horizontal axis rest (its specific force turns). */
+static void rest_config(sc_config_t *cfg)
+{
+    int i;
+    assert_int_equal(sc_config_default(cfg, SC_GRADE_MEMS), SC_OK);
+    for (i = 0; i < 3; i++) {
+        cfg->sigma0[SC_X_GYRO_BIAS + i] = (sc_real_t)7200.0; /* deg/h */
+        cfg->sigma0[SC_X_ACC_BIAS + i] = (sc_real_t)30.0;    /* mg */
+    }
+    for (i = 0; i < 6; i++) {
+        cfg->sigma0[SC_X_ACC_GAMMA + i] = (sc_real_t)30000.0; /* ppm */
+    }
+}
+
+static void test_H08_large_turn_on_bias_and_scale_error_still_align(void **state)
+{
+    sc_config_t cfg;
+    int k;
+    (void)state;
+    api_start();
+    rest_config(&cfg);
+    assert_int_equal(sc_init(&A.c, &cfg), SC_OK);
+    A.th[0] = 6981;                      /* 4 deg/s over 10 ms at 1e-7 rad per count */
+    A.dv[2] = (int32_t)(98155 * 1.10);   /* 10 % scale error */
+    for (k = 0; k < 1500; k++) {
+        A.t += 10000;
+        A.seq++;
+        assert_int_equal(api_push(A.t, A.seq, A.th, A.dv, 0u), SC_OK);
+    }
+    assert_int_equal(sc_inspect(&A.c)->phase, SC_PHASE_RUNNING);
+}
+
+static void test_H09_slow_rotation_is_not_rest(void **state)
+{
+    sc_config_t cfg;
+    const double w = 2.0 * 3.14159265358979 / 180.0, g = 9.8155, dt = 0.01;
+    double carry[2] = {0.0, 0.0};
+    int k, j;
+    (void)state;
+    api_start();
+    rest_config(&cfg);
+    assert_int_equal(sc_init(&A.c, &cfg), SC_OK);
+    A.th[0] = (int32_t)(w * dt / 1e-7 + 0.5);
+    A.th[1] = A.th[2] = 0;
+    for (k = 0; k < 6000; k++) { /* 60 s, 120 deg about x */
+        const double a = w * dt * (k + 0.5), f[2] = {g * sin(a), g * cos(a)};
+        int32_t dv[3] = {0, 0, 0};
+        for (j = 0; j < 2; j++) {
+            const double v = f[j] * dt / 1e-6 + carry[j];
+            dv[1 + j] = (int32_t)floor(v + 0.5);
+            carry[j] = v - dv[1 + j];
+        }
+        A.t += 10000;
+        A.seq++;
+        assert_int_equal(api_push(A.t, A.seq, A.th, dv, 0u), SC_OK);
+    }
+    assert_int_equal(sc_inspect(&A.c)->phase, SC_PHASE_WAIT_STATIC);
 }
 
 /* ------------------------------------- rows S: the simulator, a short plan */
@@ -938,6 +1001,8 @@ int main(void)
         cmocka_unit_test(test_H05_compensate_refuses_a_nan_lsb),
         cmocka_unit_test(test_H06_health_says_when_nothing_was_learned),
         cmocka_unit_test(test_H07_constant_temperature_never_stops_the_measurements),
+        cmocka_unit_test(test_H08_large_turn_on_bias_and_scale_error_still_align),
+        cmocka_unit_test(test_H09_slow_rotation_is_not_rest),
         cmocka_unit_test(test_S01_clean_short_plan_reference),
         cmocka_unit_test(test_S02_random_loss_is_bridged_and_consistent),
         cmocka_unit_test(test_S03_loss_bursts_realign_and_stay_consistent),
