@@ -33,8 +33,8 @@ static int profile_of(const char *v, void *dst, char *why, size_t n)
 static int plan_of(const char *v, void *dst, char *why, size_t n)
 {
     static const gen_plan_kind_t kinds[] = {GEN_PLAN_THREE_CYCLES, GEN_PLAN_MULTI_AXIS,
-                                            GEN_PLAN_CUSTOM};
-    static const char *const names[] = {"three-cycles", "multi-axis", "custom"};
+                                            GEN_PLAN_CUSTOM, GEN_PLAN_HAND};
+    static const char *const names[] = {"three-cycles", "multi-axis", "custom", "hand"};
     size_t k;
     for (k = 0; k < sizeof kinds / sizeof kinds[0]; k++) {
         if (strcmp(v, names[k]) == 0) {
@@ -42,7 +42,7 @@ static int plan_of(const char *v, void *dst, char *why, size_t n)
             return 0;
         }
     }
-    snprintf(why, n, "three-cycles, multi-axis or custom, not '%s'", v);
+    snprintf(why, n, "three-cycles, multi-axis, custom or hand, not '%s'", v);
     return -1;
 }
 
@@ -60,7 +60,7 @@ static int cycles_of(const char *v, void *dst, char *why, size_t n)
     return 0;
 }
 
-#define GEN_N_OPTS 32
+#define GEN_N_OPTS 48
 #define PATH_CHARS 4096.0
 #define S_MAX 1e6 /* the longest plan segment, s */
 
@@ -68,6 +68,7 @@ static int cycles_of(const char *v, void *dst, char *why, size_t n)
 static void table(gen_opts_t *o, sch_opt_t t[GEN_N_OPTS])
 {
     static const int axes[] = {1, 2};
+    static const int remounts[] = {0, 1, 2};
     const sch_opt_t rows[] = {
         {SCH_OPT("--lcm", SCH_OPT_OPTSTRING, 1, PATH_CHARS, &o->url, "[URL]",
          "live LCM (default URL: $LCM_DEFAULT_URL or LCM's default)"), .seen = &o->live},
@@ -84,7 +85,33 @@ static void table(gen_opts_t *o, sch_opt_t t[GEN_N_OPTS])
          "self-heating|chamber|constant|single-exp|ramp"), .fn = profile_of},
         {SCH_OPT("--plan", SCH_OPT_CALL, 0, 0, &o->plan, "P",
          "three-cycles (one-axis table, manual re-mounts) | multi-axis\n"
-         "| custom (with --cycles)"), .fn = plan_of},
+         "| custom (with --cycles) | hand (no table: --hand SESSION)"), .fn = plan_of},
+        {SCH_OPT("--hand", SCH_OPT_CHOICE, 0, 0, &o->plan.hand_session, "SESSION",
+         "hand plan: ferraris (six faces up/down, flips, then 3 spins\n"
+         "per axis held vertical) | poses (random poses, imu_tk-like)"),
+         .choices = "ferraris|poses"},
+        {SCH_OPT("--hand-rate", SCH_OPT_REAL, 10, 300, &o->plan.hand_rate_deg_s, "DEG_S",
+         "peak rotation rate of a hand move (bound; default 300)")},
+        {SCH_OPT("--hand-acc", SCH_OPT_REAL, 0, 20, &o->plan.hand_acc, "MS2",
+         "peak translation acceleration of a hand move, m/s^2 (bound;\n"
+         "default 5)")},
+        {SCH_OPT("--spin-rate", SCH_OPT_REAL, 30, 900, &o->plan.spin_rate_deg_s, "DEG_S",
+         "ferraris: spin rate (plateau = peak; default 900)")},
+        {SCH_OPT("--spin-turns", SCH_OPT_INT, 1, 10, &o->plan.spin_turns, "N",
+         "ferraris: full turns of each spin (default 3)")},
+        {SCH_OPT("--hand-rest", SCH_OPT_REAL, 2, 60, &o->plan.hand_rest, "S",
+         "rest per pose (default: ferraris 9; poses 4, each 3..5)")},
+        {SCH_OPT("--poses", SCH_OPT_INT, 6, 60, &o->plan.n_poses, "N",
+         "poses: random poses (default 36)")},
+        {SCH_OPT("--tremor", SCH_OPT_REAL, 0, 0.5, &o->tremor_deg, "DEG",
+         "hand tremor in the rests held in the hand (8-11 Hz; default 0)")},
+        {SCH_OPT("--tremor-mm", SCH_OPT_REAL, 0, 5, &o->tremor_mm, "MM",
+         "translation amplitude of the tremor (default 0)")},
+        {SCH_OPT("--remount", SCH_OPT_CHOICE, 0, 0, &o->plan.remount_gap, "HOW",
+         "re-mounts of the one-axis plans: tumble (slow, default) | gap\n"
+         "(as --gap) | hand (picked up, turned, put down, with\n"
+         "translation; --hand-rate, --hand-acc bound it)"),
+         .choices = "tumble|gap|hand", .values = remounts},
         {SCH_OPT("--cycles", SCH_OPT_CALL, 0, 0, &o->plan, "A:R[:P[:W]],...",
          "custom plan: cycles in this order (A = x|y|z along the\n"
          "table axis, R each rotation s, P pauses s (default --t-pause\n"
@@ -190,6 +217,8 @@ int gen_opts_sim_config(const gen_opts_t *o, sc_sim_config_t *cfg, char *err, si
     }
     cfg->gyro_bi_sigma = o->gyro_bi_degh * SC_SIM_DEGH;
     cfg->acc_bi_sigma = o->acc_bi_mg * 1e-3 * SC_SIM_G0;
+    cfg->tremor_rot = o->tremor_deg * SC_SIM_DEG;
+    cfg->tremor_pos = o->tremor_mm * 1e-3;
     gen_profile_apply(cfg, o->profile);
     if (o->truth_path != NULL) {
         gen_truth_file_t *t = malloc(sizeof *t);
@@ -207,5 +236,9 @@ int gen_opts_sim_config(const gen_opts_t *o, sc_sim_config_t *cfg, char *err, si
             return -1;
         }
     }
-    return gen_plan_build(cfg, &o->plan, err, n);
+    {
+        gen_plan_t p = o->plan;
+        p.seed = o->seed;
+        return gen_plan_build(cfg, &p, err, n);
+    }
 }

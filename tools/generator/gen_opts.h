@@ -33,6 +33,8 @@ typedef struct {
     int ideal;                /* no noise, (almost) no quantisation */
     int have_utime0;
     int64_t utime0;           /* utime of t = 0 (default: 0 for logs, now when live) */
+    double tremor_deg;        /* hand tremor in the hand rests, rotation amplitude */
+    double tremor_mm;         /* translation amplitude */
     int quiet;
     const char *truth_path;   /* --truth FILE: the sensor errors instead of drawing them */
     const char *write_truth_path; /* --write-truth FILE: the truth used, text form */

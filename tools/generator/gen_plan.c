@@ -13,6 +13,41 @@ void gen_plan_default(gen_plan_t *p)
     p->kind = GEN_PLAN_THREE_CYCLES;
     p->rate_deg_s = 10.0;
     p->table_axes = 1;
+    p->hand_session = GEN_HAND_FERRARIS;
+    p->hand_rate_deg_s = 300.0;
+    p->hand_acc = 5.0;
+    p->spin_rate_deg_s = 900.0;
+    p->spin_turns = 3;
+    p->n_poses = 36;
+    p->seed = 1;
+}
+
+static int build_hand(sc_sim_config_t *cfg, const gen_plan_t *p, char *err, size_t n)
+{
+    sc_sim_hand_opts_t h;
+    sc_status_t st;
+    if (p->duration > 0.0) {
+        snprintf(err, n, "--duration: a hand plan has its own length");
+        return -1;
+    }
+    sc_sim_hand_opts_default(&h);
+    h.rate = p->hand_rate_deg_s * SC_SIM_DEG;
+    h.acc = p->hand_acc;
+    h.spin_rate = p->spin_rate_deg_s * SC_SIM_DEG;
+    h.spin_turns = p->spin_turns;
+    h.rest = p->hand_rest;
+    h.n_poses = p->n_poses;
+    h.seed = p->seed;
+    if (p->t_initial > 0.0) {
+        h.t_initial = p->t_initial;
+    }
+    st = p->hand_session == GEN_HAND_POSES ? sc_sim_plan_hand_poses(cfg, &h)
+                                           : sc_sim_plan_hand_ferraris(cfg, &h);
+    if (st != SC_OK) {
+        snprintf(err, n, "the simulator refused the hand plan (%s)", sc_status_str(st));
+        return -1;
+    }
+    return 0;
 }
 
 static void apply_explicit(const gen_plan_t *p, sc_sim_plan_opts_t *o)
@@ -65,7 +100,13 @@ int gen_plan_build(sc_sim_config_t *cfg, const gen_plan_t *p, char *err, size_t 
     sc_sim_plan_opts_default(&o);
     o.rate = p->rate_deg_s * SC_SIM_DEG;
     o.remount_gap = p->remount_gap;
+    o.hand_rate = p->hand_rate_deg_s * SC_SIM_DEG;
+    o.hand_acc = p->hand_acc;
+    o.hand_seed = p->seed;
     apply_explicit(p, &o);
+    if (p->kind == GEN_PLAN_HAND) {
+        return build_hand(cfg, p, err, n);
+    }
     if (!(fabs(p->rate_deg_s) > 0.0) || fabs(p->rate_deg_s) > 300.0) {
         snprintf(err, n, "rotation rate %g deg/s outside (0, 300]", p->rate_deg_s);
         return -1;
@@ -78,7 +119,8 @@ int gen_plan_build(sc_sim_config_t *cfg, const gen_plan_t *p, char *err, size_t 
         st = sc_sim_plan_cycles(cfg, &o, p->table_axes, p->cyc, p->n_cycles);
         if (st != SC_OK) {
             snprintf(err, n, "--cycles: the simulator refused the plan (a rotation shorter than "
-                             "%.1f s, a pause <= 0, or more than %d re-mounts)",
+                             "%.1f s, a pause <= 0, more than %d re-mounts, or a hand "
+                             "re-mount that does not fit --t-remount)",
                      MIN_ROTATE(&o), SC_SIM_MAX_REMOUNTS);
             return -1;
         }
@@ -109,7 +151,9 @@ int gen_plan_build(sc_sim_config_t *cfg, const gen_plan_t *p, char *err, size_t 
     st = p->kind == GEN_PLAN_THREE_CYCLES ? sc_sim_plan_three_cycles(cfg, &o)
                                           : sc_sim_plan_multi_axis(cfg, &o);
     if (st != SC_OK) {
-        snprintf(err, n, "the simulator refused the plan (%s)", sc_status_str(st));
+        snprintf(err, n, "the simulator refused the plan (%s%s)", sc_status_str(st),
+                 p->remount_gap == 2 ? "; a hand re-mount needs --t-remount of about 10 s or more"
+                                     : "");
         return -1;
     }
     return 0;

@@ -12,8 +12,11 @@
 typedef enum {
     GEN_PLAN_THREE_CYCLES = 0,
     GEN_PLAN_MULTI_AXIS = 1,
-    GEN_PLAN_CUSTOM = 2       /* --cycles: the simulator's free plan (sc_sim_plan_cycles) */
+    GEN_PLAN_CUSTOM = 2,      /* --cycles: the simulator's free plan (sc_sim_plan_cycles) */
+    GEN_PLAN_HAND = 3         /* --hand ferraris|poses: no turntable, a hand-held session */
 } gen_plan_kind_t;
+
+typedef enum { GEN_HAND_FERRARIS = 0, GEN_HAND_POSES = 1 } gen_hand_session_t;
 
 typedef enum {
     GEN_PROFILE_SELF_HEATING = 0,
@@ -27,7 +30,7 @@ typedef struct {
     gen_plan_kind_t kind;
     double duration;          /* s; <= 0: the plan's natural length */
     double rate_deg_s;        /* rotation plateau rate */
-    int remount_gap;          /* three-cycles: re-mounts as data gaps */
+    int remount_gap;          /* re-mounts: 0 slow tumble, 1 data gaps, 2 by a hand */
     /* explicit segment lengths (s; <= 0: the simulator's default) */
     double t_initial, t_pause, t_rotate, t_remount;
     int blocks;               /* multi-axis: blocks of x, y, z cycles (<= 0: default) */
@@ -35,6 +38,15 @@ typedef struct {
     int table_axes;           /* custom: 1 one-axis table (re-mounts), 2 two-axis */
     int n_cycles;             /* custom */
     sc_sim_cycle_t cyc[SC_SIM_MAX_CYCLES];
+    /* hand plans and hand re-mounts (sc_sim_plan_hand_*, remount_gap 2) */
+    int hand_session;         /* gen_hand_session_t */
+    double hand_rate_deg_s;   /* peak rotation rate of a hand move: 300 */
+    double hand_acc;          /* peak translation acceleration, m/s^2: 5 */
+    double spin_rate_deg_s;   /* Ferraris spins: 900 */
+    int spin_turns;           /* Ferraris: 3 */
+    double hand_rest;         /* s; <= 0: the session's (Ferraris 9, poses 4) */
+    int n_poses;              /* poses: 36 */
+    uint64_t seed;            /* the draws of the hand moves (sc_gen: --seed) */
 } gen_plan_t;
 
 void gen_plan_default(gen_plan_t *p);

@@ -218,7 +218,7 @@ static void random_unit_vector(sc_sim_rng_t *r, double v[3])
 }
 
 /* nominal mounting k: columns = instrument x, y, z in ENU (table basis t) */
-static void nominal_mount(const double tb[9], int k, double M[9])
+void sim_nominal_mount(const double tb[9], int k, double M[9])
 {
     /* columns of tb as signed basis indices: +1 = t1, -1 = -t1, ... */
     static const int cols[SC_SIM_N_MOUNTS][3] = {
@@ -233,6 +233,126 @@ static void nominal_mount(const double tb[9], int k, double M[9])
             M[3 * i + j] = sg * tb[3 * i + idx];
         }
     }
+}
+
+/* Shortest rotation (unit axis e, angle theta in [0, pi]) of D. */
+static void shortest_rotation(const double D[9], double e[3], double *theta)
+{
+    double q[4], sn;
+    int i;
+    sc_sim_dcm_to_quat(D, q);
+    if (q[0] < 0.0) {
+        for (i = 0; i < 4; i++) {
+            q[i] = -q[i];
+        }
+    }
+    sn = sqrt(q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    *theta = 2.0 * atan2(sn, q[0]);
+    if (sn > 0.0) {
+        for (i = 0; i < 3; i++) {
+            e[i] = q[i + 1] / sn;
+        }
+    } else {
+        e[0] = 1.0;
+        e[1] = e[2] = 0.0;
+        *theta = 0.0;
+    }
+}
+
+/* G of every segment start: POSE moves end at the nominal pose, MOUNT moves
+ * exactly in the new mounting (G = I after it), spins about the nominal
+ * instrument axis; a REMOUNT / GAP leaves G = I. */
+static void init_unit_hand(sc_sim_t *s, sc_sim_unit_t *U)
+{
+    const sc_sim_config_t *c = &s->cfg;
+    double G[9];
+    int k, i;
+    sim_mat_identity(G);
+    for (k = 0; k < c->n_segs; k++) {
+        const sc_sim_segment_t *g = &c->seg[k];
+        const int m0 = s->segx[k].mount0;
+        sc_sim_hand_t *H = &U->hand[k];
+        for (i = 0; i < 9; i++) {
+            H->G0[i] = G[i];
+        }
+        H->theta = 0.0;
+        H->e[0] = 1.0;
+        H->e[1] = H->e[2] = 0.0;
+        H->spin[0] = 1.0;
+        H->spin[1] = H->spin[2] = 0.0;
+        if (g->type == SC_SIM_SEG_REMOUNT || g->type == SC_SIM_SEG_GAP) {
+            sim_mat_identity(G);
+        } else if (g->type == SC_SIM_SEG_HAND && g->hand_kind == SC_SIM_HAND_SPIN) {
+            double Mn[9], a[3], R[9], G2[9];
+            const double ta = g->accel_time > 0.0 ? g->accel_time : c->accel_time;
+            const double tt = ta > 0.5 * g->duration ? 0.5 * g->duration : ta;
+            double ax[3] = {0.0, 0.0, 0.0};
+            ax[g->axis] = 1.0;
+            sim_nominal_mount(s->tb, m0, Mn);
+            sim_mat_vec(Mn, ax, a);
+            sim_mat_vec(G, a, H->spin);
+            sim_normalize(H->spin);
+            sim_rot(H->spin, g->rate * (g->duration - tt), R);
+            sim_mat_mul(R, G, G2);
+            for (i = 0; i < 9; i++) {
+                G[i] = G2[i];
+            }
+        } else if (g->type == SC_SIM_SEG_HAND) {
+            double Ge[9], Gt[9], D[9];
+            if (g->hand_kind == SC_SIM_HAND_MOUNT) {
+                double Mt[9];
+                sim_mat_transpose(U->M[m0], Mt);
+                sim_mat_mul(U->M[g->mount], Mt, Ge);
+            } else {
+                sim_kin_t kin;
+                double P0t[9], R[9], Mn[9], Mnt[9], T1[9];
+                sim_table_kin(s, s->segx[k].t0, &kin);
+                sim_mat_transpose(kin.ch.P, P0t);
+                sc_sim_rotvec_to_dcm(g->pose, R);
+                sim_nominal_mount(s->tb, m0, Mn);
+                sim_mat_transpose(Mn, Mnt);
+                sim_mat_mul(P0t, R, T1);
+                sim_mat_mul(T1, Mnt, Ge);
+            }
+            sim_mat_transpose(G, Gt);
+            sim_mat_mul(Ge, Gt, D);
+            shortest_rotation(D, H->e, &H->theta);
+            if (g->hand_kind == SC_SIM_HAND_MOUNT) {
+                sim_mat_identity(G);
+            } else {
+                /* the chain's own end, Rot(e, theta) G0 (continuous to rounding) */
+                double R[9], G2[9];
+                sim_rot(H->e, H->theta, R);
+                sim_mat_mul(R, G, G2);
+                for (i = 0; i < 9; i++) {
+                    G[i] = G2[i];
+                }
+            }
+        }
+    }
+    for (i = 0; i < 9; i++) {
+        U->hand[c->n_segs].G0[i] = G[i];
+    }
+    s->cur_seg = 0;
+}
+
+void sc_sim_nominal_attitude(const sc_sim_config_t *cfg, int mount, double C[9])
+{
+    const double up[3] = {0.0, 0.0, 1.0};
+    double a0[3], t2[3], t3[3], tb[9];
+    int i;
+    a0[0] = cos(cfg->axis_tilt) * sin(cfg->axis_azimuth);
+    a0[1] = cos(cfg->axis_tilt) * cos(cfg->axis_azimuth);
+    a0[2] = sin(cfg->axis_tilt);
+    sim_cross(up, a0, t2);
+    sim_normalize(t2);
+    sim_cross(a0, t2, t3);
+    for (i = 0; i < 3; i++) {
+        tb[3 * i] = a0[i];
+        tb[3 * i + 1] = t2[i];
+        tb[3 * i + 2] = t3[i];
+    }
+    sim_nominal_mount(tb, mount < 0 || mount >= SC_SIM_N_MOUNTS ? 0 : mount, C);
 }
 
 static void init_unit(sc_sim_t *s, int u)
@@ -288,7 +408,7 @@ static void init_unit(sc_sim_t *s, int u)
                 e[i] = c->mount_err[u][k][i];
             }
         }
-        nominal_mount(s->tb, k, Mn);
+        sim_nominal_mount(s->tb, k, Mn);
         sc_sim_rotvec_to_dcm(e, E);
         sim_mat_mul(E, Mn, U->M[k]);
     }
@@ -326,6 +446,11 @@ static void init_unit(sc_sim_t *s, int u)
         } else {
             tb->e[0] = 1.0;
         }
+    }
+
+    /* hand states: the hand rotation G at every segment start */
+    if (s->hand_plan) {
+        init_unit_hand(s, U);
     }
 
     /* per-unit temperature departures (unit 0 follows the profile) */
@@ -512,7 +637,10 @@ sc_status_t sc_sim_truth_at(sc_sim_t *s, int unit, double t, sc_sim_truth_t *tr)
         return st;
     }
     sim_table_kin(s, t, &k);
-    sim_unit_kin(s, unit, &k, tr->C, ws, wsdot, acc);
+    sim_unit_kin_full(s, unit, &k, tr->C, ws, wsdot, tr->pos, tr->vel, acc);
+    tr->acc[0] = acc[0];
+    tr->acc[1] = acc[1];
+    tr->acc[2] = acc[2];
     sc_sim_dcm_to_quat(tr->C, tr->q);
     sim_unit_fw(s, unit, tr->C, ws, wsdot, acc, tr->f, tr->w, tr->w_rel, tr->wdot_rel);
     unit_temp(s, unit, NULL, t, tr->T, tr->dTdt);

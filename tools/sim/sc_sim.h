@@ -141,9 +141,30 @@ typedef enum {
                                both ends): the multi-axis table's axis change */
     SC_SIM_SEG_REMOUNT = 3, /* manual re-mount: slow random smooth tumble of
                                the unit, ending in mounting `mount` */
-    SC_SIM_SEG_GAP = 4      /* manual re-mount as a data gap: no samples (seq
+    SC_SIM_SEG_GAP = 4,     /* manual re-mount as a data gap: no samples (seq
                                and utime jump), mounting `mount` afterwards */
+    SC_SIM_SEG_HAND = 5     /* hand motion (hand_kind): the unit off the table,
+                               moved and turned by a hand, ending at rest */
 } sc_sim_seg_type_t;
+
+/* What a HAND segment does (the table stays at rest during it). With
+ * x = tau / duration, mj(x) = 10x^3 - 15x^4 + 6x^5 (minimum jerk) and
+ * b4(x) = sin^4(pi x):
+ *   POSE:  G(t) = Rot(e, theta mj(x)) Rot(swing, b4(x)) G0, ending with the
+ *          nominal instrument frame at attitude Rot(pose) (instrument -> ENU);
+ *          (e, theta) the shortest rotation there;
+ *   MOUNT: the same, ending exactly in table mounting `mount` (a hand
+ *          re-mount: per unit, installation errors included);
+ *   SPIN:  G(t) = Rot(G0 Mn e_axis, a(t)) G0 about the nominal instrument
+ *          axis `axis`, a(t) ROTATE's profile (plateau `rate`, ramps
+ *          `accel_time`), angle = rate (duration - accel_time).
+ * Translation in all three (ENU, from the start point):
+ *   p(t) = p0 + (pos - p0) mj(x) + bump b4(x) + shake sin(2 pi x) b4(x). */
+typedef enum {
+    SC_SIM_HAND_POSE = 0,
+    SC_SIM_HAND_MOUNT = 1,
+    SC_SIM_HAND_SPIN = 2
+} sc_sim_hand_kind_t;
 
 typedef struct {
     sc_sim_seg_type_t type;
@@ -152,7 +173,15 @@ typedef struct {
     double angle;        /* MOVE: rad */
     double accel_time;   /* ROTATE: ramp time, s; <= 0: cfg.accel_time */
     int axis;            /* ROTATE / MOVE: table axis 0 or 1 */
-    int mount;           /* REMOUNT / GAP: new mounting, SC_SIM_MOUNT_* */
+    int mount;           /* REMOUNT / GAP / HAND MOUNT: new mounting, SC_SIM_MOUNT_* */
+    /* hand plans (sc_sim_plan_hand_*, remount_hand) */
+    int hand;            /* STATIC: rest in the hand (tremor when cfg enables it) */
+    sc_sim_hand_kind_t hand_kind; /* HAND */
+    double pose[3];      /* HAND POSE: target attitude, rotation vector, rad */
+    double pos[3];       /* HAND: target position, ENU, m (from the start point) */
+    double bump[3];      /* HAND: lift, m (times b4) */
+    double shake[3];     /* HAND: back and forth, m (times sin(2 pi x) b4) */
+    double swing[3];     /* HAND POSE / MOUNT: swing rotation vector, rad (times b4) */
 } sc_sim_segment_t;
 
 /* Mountings: which instrument axis lies (roughly) along table axis 0. */
@@ -176,7 +205,28 @@ typedef struct {
     double t_pause_multi;  /* s: 5 */
     double t_reorient;     /* axis change about axis 1, s: 5 */
     int n_blocks;          /* blocks of (x, y, z) cycles: 5 */
+    /* remount_gap 2: re-mounts done by a hand (sc_sim_plan_three_cycles,
+     * sc_sim_plan_cycles with naxes 1): on the table for a third of
+     * t_remount, a hand move (translation included) to a random pose in
+     * the air, a held rest, a hand move onto the new mounting, the rest on
+     * the table; hand_* below set the bounds, seed the draws. */
+    double hand_rate;      /* peak rotation rate of a hand move, rad/s: 300 deg/s */
+    double hand_acc;       /* peak translation acceleration, m/s^2: 5 */
+    uint64_t hand_seed;    /* draws of the hand plans and hand re-mounts: 1 */
 } sc_sim_plan_opts_t;
+
+/* Options of the hand plans (sc_sim_plan_hand_ferraris / _poses). */
+typedef struct {
+    double rate;         /* peak rotation rate of a hand move, rad/s (bound) */
+    double acc;          /* peak translation acceleration of a move, m/s^2 (bound) */
+    double spin_rate;    /* Ferraris: plateau (= peak) rate of the spins, rad/s: 900 deg/s */
+    int spin_turns;      /* Ferraris: full turns of each spin: 3 */
+    double rest;         /* rest per pose, s: Ferraris 9; poses: uniform in [rest-1, rest+1] */
+    int n_poses;         /* poses: random poses after the first: 36 */
+    double t_initial;    /* first rest, s: 10 */
+    double max_offset;   /* hand positions stay within this of the start, m: 0.3 */
+    uint64_t seed;       /* 1 */
+} sc_sim_hand_opts_t;
 
 /* ---- temperature ------------------------------------------------------- */
 typedef enum {
@@ -341,6 +391,11 @@ typedef struct {
     double mount_err[SC_SIM_MAX_UNITS][SC_SIM_N_MOUNTS][3]; /* rotation vectors */
     double tumble_amp;                /* wobble amplitude of a tumble, rad: 20 deg */
     double lift;                      /* translation during a tumble, m: 0 */
+    /* hand tremor during the hand rests (STATIC segments with .hand set):
+     * three sinusoids (8.3, 9.7, 11.1 Hz) per rotation / translation axis,
+     * flat-top window with 0.2 s min-jerk ramps; 0: none */
+    double tremor_rot;                /* rad amplitude: 0 */
+    double tremor_pos;                /* m amplitude: 0 */
 
     /* noise */
     int noise_free;                   /* no noise at all (IMU and temperature): 0 */
@@ -411,6 +466,24 @@ int sc_sim_parse_cycles(const char *s, double default_pause, sc_sim_cycle_t *cyc
  * ramps plus 1 s, a pause <= 0, a wait < 0 or too many re-mounts. */
 sc_status_t sc_sim_plan_cycles(sc_sim_config_t *cfg, const sc_sim_plan_opts_t *o, int naxes,
                                const sc_sim_cycle_t *cyc, int n);
+/* Hand plans (no turntable; the table stays at rest, the unit is held).
+ * Ferraris-like: six faces (z up, z down, x up, x down, y up, y down), each
+ * at rest for o->rest, hand flips between them; then for x, y, z: the axis
+ * held up, rest, a spin of spin_turns turns at spin_rate, rest. Poses
+ * (imu_tk-like): n_poses random attitudes (uniform on SO(3)), rest 3-5 s
+ * each, random hand moves between. Every move: duration from the rate
+ * bound, (1.875 theta + 4.08 |swing|) / rate, at least 0.4 s; translation
+ * split randomly between a displacement to a random point within
+ * max_offset, a lift and a shake, scaled so that the bound
+ * (5.7735 |dp| + 39.48 |bump| + c |shake|) / D^2 is a random 0.6..1 of acc.
+ * Both set naxes 1, rate_ripple 0 and gyro_range >= 2000 deg/s. SC_E_ARG on
+ * bad options or too many segments. */
+void sc_sim_hand_opts_default(sc_sim_hand_opts_t *o);
+sc_status_t sc_sim_plan_hand_ferraris(sc_sim_config_t *cfg, const sc_sim_hand_opts_t *o);
+sc_status_t sc_sim_plan_hand_poses(sc_sim_config_t *cfg, const sc_sim_hand_opts_t *o);
+/* Nominal attitude (instrument -> ENU, no installation error, table at
+ * zero) of mounting `mount` for cfg's table axis. */
+void sc_sim_nominal_attitude(const sc_sim_config_t *cfg, int mount, double C[9]);
 void sc_sim_plan_clear(sc_sim_config_t *cfg);
 sc_status_t sc_sim_plan_add(sc_sim_config_t *cfg, const sc_sim_segment_t *seg);
 /* Convenience adders */
@@ -444,12 +517,19 @@ typedef struct {              /* random tumble of one re-mount (internal) */
     double lift_dir[3];
 } sc_sim_tumble_t;
 
+typedef struct {              /* hand state of a unit at a segment start (internal) */
+    double G0[9];             /* hand rotation: C = P G M[mount0] */
+    double e[3], theta;       /* POSE / MOUNT: G_end G0^T = Rot(e, theta) */
+    double spin[3];           /* SPIN: axis (table frame) */
+} sc_sim_hand_t;
+
 typedef struct {              /* one unit (internal) */
     int32_t unit_id;
     double p[SC_SIM_NP];      /* truth, SI */
     double M[SC_SIM_N_MOUNTS][9]; /* mountings (instrument -> table basis in ENU) */
     double lever[3];
     sc_sim_tumble_t tumble[SC_SIM_MAX_REMOUNTS];
+    sc_sim_hand_t hand[SC_SIM_MAX_SEGS + 1]; /* [n_segs]: after the end */
     double temp_off, temp_gain, temp_delay;
     sc_sim_temp_cursor_t tcur;
     sc_sim_rng_t rng_imu, rng_temp, rng_fault;
@@ -463,6 +543,7 @@ typedef struct {              /* precomputed plan segment (internal) */
     double phi0[2];           /* table angles at the start */
     int mount0;               /* mounting at the start */
     int remount;              /* ordinal among REMOUNT segments, or -1 */
+    double pos0[3];           /* hand translation at the start, ENU, m */
 } sc_sim_segx_t;
 
 typedef struct {
@@ -475,6 +556,8 @@ typedef struct {
     double wob_axis[3];
     double arw, vrw;           /* noise densities in use */
     sc_sim_segx_t segx[SC_SIM_MAX_SEGS];
+    double pos_end[3];         /* hand translation after the end */
+    int hand_plan;             /* the plan has HAND segments or hand rests */
     int cur_seg;               /* cursor */
     sc_sim_unit_t unit[SC_SIM_MAX_UNITS];
     /* streaming */
@@ -520,6 +603,9 @@ typedef struct {
     double w[3];              /* true absolute rate, instrument, rad/s */
     double w_rel[3];          /* rate relative to the Earth, instrument */
     double wdot_rel[3];       /* its derivative, instrument, rad/s^2 */
+    double pos[3];            /* translation of the unit (hand, lift), ENU, m from t = 0 */
+    double vel[3];            /* its rate, ENU, m/s */
+    double acc[3];            /* its second derivative, ENU, m/s^2: f = C^T (acc + (0,0,g)) */
     double T[SC_SIM_N_TEMP];  /* C */
     double dTdt[SC_SIM_N_TEMP];
     sc_sim_table_t table;

@@ -75,6 +75,13 @@ void sim_table_kin(sc_sim_t *s, double t, sim_kin_t *k);
  * its derivative (ENU), and the translational acceleration (ENU). */
 void sim_unit_kin(const sc_sim_t *s, int unit, const sim_kin_t *k, double C[9],
                   double ws[3], double wsdot[3], double acc[3]);
+/* The same with the translation of the unit (ENU: position from t = 0,
+ * velocity, acceleration). */
+void sim_unit_kin_full(const sc_sim_t *s, int unit, const sim_kin_t *k, double C[9],
+                       double ws[3], double wsdot[3], double pos[3], double vel[3],
+                       double acc[3]);
+/* Nominal mounting k (instrument -> ENU, table at zero) for table basis tb. */
+void sim_nominal_mount(const double tb[9], int k, double M[9]);
 /* True f and absolute w (instrument) from the unit kinematics. */
 void sim_unit_fw(const sc_sim_t *s, int unit, const double C[9], const double ws[3],
                  const double wsdot[3], const double acc[3], double f[3], double w[3],
@@ -87,7 +94,8 @@ sc_status_t sim_plan_prepare(sc_sim_t *s);
 /* stream purposes */
 enum {
     SIM_STREAM_TRUTH = 1, SIM_STREAM_MOUNT, SIM_STREAM_LEVER, SIM_STREAM_TUMBLE,
-    SIM_STREAM_UNIT_TEMP, SIM_STREAM_IMU, SIM_STREAM_TEMP, SIM_STREAM_FAULT
+    SIM_STREAM_UNIT_TEMP, SIM_STREAM_IMU, SIM_STREAM_TEMP, SIM_STREAM_FAULT,
+    SIM_STREAM_HAND
 };
 
 /* seeds of the per-purpose streams */
