@@ -81,7 +81,7 @@ demo: prereqs
 	@bash host_sim/demo.sh $(HOST_B) $(DEMO_OUT)
 
 # ---- tests (CMocka suites, run by `make test` after the library's) ----------
-HOST_TEST_NAMES := wire opts log intake replay e2e multi live golden lever ckpt loss truthfile config hostile
+HOST_TEST_NAMES := wire opts log intake replay e2e multi live golden lever ckpt loss truthfile config hostile hand
 HOST_TESTS := $(patsubst %,$(HOST_B)/tests/test_host_%,$(HOST_TEST_NAMES))
 HT_SUPPORT_OBJ := $(HOST_B)/tests/ht_util.o $(HOST_B)/tests/ht_json.o $(HOST_B)/tests/ht_strict_json.o \
                   $(HOST_B)/gen/gen_json.o

@@ -328,6 +328,34 @@ static void test_positions_bounded(void **state)
     assert_true(lift > 0.02);
 }
 
+/* A bound of zero acceleration: rotation only, no translation at all
+ * (hand plans and hand re-mounts). */
+static void test_zero_acceleration_bound(void **state)
+{
+    sc_sim_config_t cfg;
+    sc_sim_hand_opts_t o;
+    sc_sim_plan_opts_t po;
+    motion_stats_t m;
+    (void)state;
+    ideal(&cfg);
+    sc_sim_hand_opts_default(&o);
+    o.acc = 0.0;
+    o.n_poses = 10;
+    assert_int_equal(sc_sim_plan_hand_poses(&cfg, &o), SC_OK);
+    assert_int_equal(sc_sim_init(&g_sim, &cfg), SC_OK);
+    scan(&g_sim, 0.01, &m);
+    assert_true(m.max_acc == 0.0);
+    assert_true(m.max_rate_move > 0.5 * o.rate);
+    ideal(&cfg);
+    sc_sim_plan_opts_default(&po);
+    po.remount_gap = 2;
+    po.hand_acc = 0.0;
+    assert_int_equal(sc_sim_plan_three_cycles(&cfg, &po), SC_OK);
+    assert_int_equal(sc_sim_init(&g_sim, &cfg), SC_OK);
+    scan(&g_sim, 0.01, &m);
+    assert_true(m.max_acc == 0.0);
+}
+
 /* Finite differences: w_rel from C, vel from pos, acc from vel, wdot from
  * w; f = C^T (acc + (0,0,g)) and w = w_rel + C^T u exactly; with tremor. */
 static void test_hand_kinematics_against_finite_differences(void **state)
@@ -647,6 +675,7 @@ int main(void)
         cmocka_unit_test(test_ferraris_spins),
         cmocka_unit_test(test_poses_plan_properties),
         cmocka_unit_test(test_positions_bounded),
+        cmocka_unit_test(test_zero_acceleration_bound),
         cmocka_unit_test(test_hand_kinematics_against_finite_differences),
         cmocka_unit_test(test_increments_integrate_back),
         cmocka_unit_test(test_three_cycles_hand_remount),

@@ -214,7 +214,8 @@ static double hb_move(hand_b_t *b, const double Ct[9], int mount, const double *
         }
     }
     for (i = 0; i < 3; i++) {
-        dp[i] = tgt[i] - b->pos[i];
+        /* no acceleration allowed: no translation */
+        dp[i] = b->acc > 0.0 ? tgt[i] - b->pos[i] : 0.0;
     }
     ndp = sim_norm(dp);
     if (K_MJ_ACC * ndp > 0.5 * A) {
@@ -472,6 +473,9 @@ static sc_status_t hand_remount(sc_sim_config_t *cfg, const sc_sim_plan_opts_t *
     pt[0] = 0.2 * v[0];
     pt[1] = 0.2 * v[1];
     pt[2] = hb_uniform(&b, 0.15, 0.3);
+    if (!(o->hand_acc > 0.0)) {
+        pt[0] = pt[1] = pt[2] = 0.0; /* no translation */
+    }
     t0 = o->t_remount / 3.0;
     hb_rest(&b, t0, 0);
     used = t0 + hb_move(&b, Ca, -1, pt, 0.3);
