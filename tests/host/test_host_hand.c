@@ -113,7 +113,7 @@ static void test_hand_options_out_of_range(void **state)
         "--plan hand --tremor 0.6",        "--plan hand --tremor-mm 6",
         "--plan hand --hand sideways",     "--remount juggle",
         "--plan hand --duration 100",      "--remount hand --t-remount 5",
-        "--plan handy",
+        "--plan handy",                    "--plan multi-axis --hand poses",
     };
     size_t k;
     (void)state;
@@ -126,6 +126,13 @@ static void test_hand_options_out_of_range(void **state)
         assert_int_equal(rc, 2);
     }
     assert_int_equal(ht_sh("%s --help | grep -q -- '--hand-acc MS2'", HT_GEN), 0);
+    /* --hand alone selects the hand plan: the same log as with --plan hand */
+    assert_int_equal(ht_sh("%s --log %s --hand poses --poses 6 --quiet", HT_GEN, ht_path("h1.lcmlog")),
+                     0);
+    assert_int_equal(ht_sh("%s --log %s --plan hand --hand poses --poses 6 --quiet", HT_GEN,
+                           ht_path("h2.lcmlog")),
+                     0);
+    assert_true(ht_same_file(ht_path("h1.lcmlog"), ht_path("h2.lcmlog")));
 }
 
 int main(void)

@@ -85,11 +85,12 @@ static void table(gen_opts_t *o, sch_opt_t t[GEN_N_OPTS])
          "self-heating|chamber|constant|single-exp|ramp"), .fn = profile_of},
         {SCH_OPT("--plan", SCH_OPT_CALL, 0, 0, &o->plan, "P",
          "three-cycles (one-axis table, manual re-mounts) | multi-axis\n"
-         "| custom (with --cycles) | hand (no table: --hand SESSION)"), .fn = plan_of},
+         "| custom (with --cycles) | hand (no table: --hand SESSION)"), .fn = plan_of,
+         .seen = &o->have_plan},
         {SCH_OPT("--hand", SCH_OPT_CHOICE, 0, 0, &o->plan.hand_session, "SESSION",
          "hand plan: ferraris (six faces up/down, flips, then 3 spins\n"
          "per axis held vertical) | poses (random poses, imu_tk-like)"),
-         .choices = "ferraris|poses"},
+         .choices = "ferraris|poses", .seen = &o->have_hand},
         {SCH_OPT("--hand-rate", SCH_OPT_REAL, 10, 300, &o->plan.hand_rate_deg_s, "DEG_S",
          "peak rotation rate of a hand move (bound; default 300)")},
         {SCH_OPT("--hand-acc", SCH_OPT_REAL, 0, 20, &o->plan.hand_acc, "MS2",
@@ -170,7 +171,8 @@ void gen_opts_usage(FILE *f)
     table(&o, t);
     fprintf(f,
         "usage: sc_gen (--lcm [URL] | --log FILE) [options]\n"
-        "Simulates IMUs on a rough turntable (tools/sim) and publishes what they send\n"
+        "Simulates IMUs on a rough turntable or held in a hand (tools/sim) and publishes\n"
+        "what they send "
         "(INTERFACES.md): imu_config_t at start and every second, imu_raw_t, temperature_t,\n"
         "turntable_t, the truth as params_t on SELFCAL_TRUTH, control_t \"end\" at the end.\n"
         "Numbers in [min, max] are the ranges the options accept.\n");
@@ -191,6 +193,13 @@ int gen_opts_parse(int argc, char **argv, gen_opts_t *o, char *err, size_t n)
     }
     if (rc != SCH_OPTS_OK) {
         return -1;
+    }
+    if (o->have_hand) {
+        if (o->have_plan && o->plan.kind != GEN_PLAN_HAND) {
+            snprintf(err, n, "--hand: a session of --plan hand, not of this plan");
+            return -1;
+        }
+        o->plan.kind = GEN_PLAN_HAND; /* --hand alone selects the hand plan */
     }
     if (o->live == (o->log_path != NULL)) {
         snprintf(err, n, "give exactly one of --lcm [URL] and --log FILE");

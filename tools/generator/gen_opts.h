@@ -33,6 +33,7 @@ typedef struct {
     int ideal;                /* no noise, (almost) no quantisation */
     int have_utime0;
     int64_t utime0;           /* utime of t = 0 (default: 0 for logs, now when live) */
+    int have_plan, have_hand; /* --plan, --hand given */
     double tremor_deg;        /* hand tremor in the hand rests, rotation amplitude */
     double tremor_mm;         /* translation amplitude */
     int quiet;
