@@ -41,6 +41,9 @@
  * remount) and M the unit's mounting on the innermost plate (nominal mount
  * with installation errors drawn by seed). Wob is a small bearing wobble
  * about a horizontal axis perpendicular to axis 0, synchronous with phi0.
+ * Plans with hand motion (HAND segments, hand rests) insert the hand
+ * rotation G: C(t) = Wob R0 R1 G(t) M, and add a translation p(t) (ENU);
+ * then f = C^T (p'' + (0, 0, g)) (+ the lever-arm terms; no Coriolis).
  *
  * Usage (streaming):
  *   static sc_sim_t sim;              (large: static or malloc, not stack)
