@@ -62,7 +62,7 @@ void sc_mat3_skew(const sc_real_t a[3], sc_real_t out[9])
     out[6] = -a[1];     out[7] = a[0];       out[8] = SC_R(0.0);
 }
 
-void sc_quat_mul(const sc_real_t p[4], const sc_real_t q[4], sc_real_t out[4])
+SC_SMALL void sc_quat_mul(const sc_real_t p[4], const sc_real_t q[4], sc_real_t out[4])
 {
     out[0] = p[0] * q[0] - p[1] * q[1] - p[2] * q[2] - p[3] * q[3];
     out[1] = p[0] * q[1] + p[1] * q[0] + p[2] * q[3] - p[3] * q[2];
@@ -70,7 +70,7 @@ void sc_quat_mul(const sc_real_t p[4], const sc_real_t q[4], sc_real_t out[4])
     out[3] = p[0] * q[3] + p[1] * q[2] - p[2] * q[1] + p[3] * q[0];
 }
 
-sc_status_t sc_quat_normalize(sc_real_t q[4])
+SC_SMALL sc_status_t sc_quat_normalize(sc_real_t q[4])
 {
     sc_real_t n2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
     sc_real_t inv;
@@ -85,7 +85,7 @@ sc_status_t sc_quat_normalize(sc_real_t q[4])
     return SC_OK;
 }
 
-void sc_quat_to_dcm(const sc_real_t q[4], sc_real_t C[9])
+SC_SMALL void sc_quat_to_dcm(const sc_real_t q[4], sc_real_t C[9])
 {
     const sc_real_t w = q[0], x = q[1], y = q[2], z = q[3];
     C[0] = w * w + x * x - y * y - z * z;

@@ -295,7 +295,7 @@ static void reset_interval(sc_strapdown_t *sd)
  * t_us. Commits nothing unless it succeeds (SC_E_NAN: not finite, which
  * finite inputs cannot produce). About 2.5 thousand instructions.
  */
-static sc_status_t fold(sc_strapdown_t *sd)
+SC_SMALL static sc_status_t fold(sc_strapdown_t *sd)
 {
     sc_ff_t phi[3], dq[4], qn[4];
     int i;
