@@ -49,6 +49,10 @@
 #define SC_FILTER_PERIOD_MIN_US 1000
 #define SC_FILTER_PERIOD_MAX_US 10000000
 #define SC_SIGMA0_MAX SC_R(1e7)
+/* ... and a priori sigmas of at least this (internal units): a group held
+ * fixed keeps SC_FIXED_SIGMA_SCALE of it, whose square must stay a normal
+ * float32 */
+#define SC_SIGMA0_MIN SC_R(1e-6)
 #define SC_P0_MAX SC_R(1e7)
 /* ... and a priori scale and misalignment values whose I + Gamma and
  * I + Theta have a determinant of at least this (invertible, and no

@@ -124,7 +124,7 @@ SC_COLD sc_status_t sc_config_check(const sc_config_t *cfg)
         return SC_E_ARG;
     }
     for (i = 0; i < SC_N_STATES; i++) {
-        if (!in_range(cfg->sigma0[i], OPEN_LO, SC_R(0.0), SC_SIGMA0_MAX)
+        if (!in_range(cfg->sigma0[i], 0u, SC_SIGMA0_MIN, SC_SIGMA0_MAX)
             || !in_range(cfg->p0[i], 0u, -SC_P0_MAX, SC_P0_MAX)) {
             return SC_E_ARG;
         }
@@ -135,7 +135,10 @@ SC_COLD sc_status_t sc_config_check(const sc_config_t *cfg)
     /* the stream's temperature LSB (imu_config_t) is the one that counts */
     tc = cfg->thermal;
     tc.lsb_c = cfg->temp_lsb_c;
-    return sc_thermal_config_check(&tc);
+    {
+        sc_thermal_consts_t tk; /* the whole derivation sc_init will do */
+        return sc_thermal_consts(&tc, &tk);
+    }
 }
 
 /* Which group a parameter state belongs to (bit of SC_GROUP_*). */

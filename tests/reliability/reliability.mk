@@ -12,7 +12,7 @@
 
 REL_B := $(BUILD)/reliability
 REL_CPPFLAGS := $(CPPFLAGS_LIB) -Itests/support -Itools/sim -Ifuzz
-REL_FUZZ := intake checkpoint wire log
+REL_FUZZ := intake checkpoint wire log config
 
 .PHONY: fuzz fuzz-long cppcheck soak
 
@@ -26,6 +26,9 @@ $(REL_B)/replay_intake.o: fuzz/fuzz_intake.c fuzz/fuzz_common.h $(wildcard lib/i
 $(REL_B)/replay_checkpoint.o: fuzz/fuzz_checkpoint.c fuzz/fuzz_common.h $(wildcard lib/include/*.h) | $(REL_B)
 	$(CC) $(CPPFLAGS_LIB) -Ifuzz $(RELAXED) $(CFLAGS_COMMON) -DFUZZ_REPLAY \
 	    -DFUZZ_ENTRY=fuzz_checkpoint_one -c $< -o $@
+$(REL_B)/replay_config.o: fuzz/fuzz_config.c fuzz/fuzz_common.h $(wildcard lib/include/*.h) | $(REL_B)
+	$(CC) $(CPPFLAGS_LIB) -Ifuzz $(RELAXED) $(CFLAGS_COMMON) -DFUZZ_REPLAY \
+	    -DFUZZ_ENTRY=fuzz_config_one -c $< -o $@
 $(REL_B)/replay_wire.o: fuzz/fuzz_wire.c fuzz/fuzz_common.h $(LCMGEN_DIR)/.stamp | $(REL_B)
 	$(CC) $(HOST_CPPFLAGS) -Ifuzz $(RELAXED) -D_POSIX_C_SOURCE=200809L $(CFLAGS_COMMON) \
 	    -DFUZZ_REPLAY -DFUZZ_ENTRY=fuzz_wire_one -c $< -o $@
@@ -63,6 +66,9 @@ $(FUZZ_B)/fuzz_intake: fuzz/fuzz_intake.c fuzz/fuzz_common.h $(FUZZ_LIB_SRC)
 	@mkdir -p $(FUZZ_B)
 	$(FUZZ_CC) $(FUZZ_FLAGS) -Ilib/include -DSC_REAL_DOUBLE=1 -Ifuzz $< $(FUZZ_LIB_SRC) -lm -o $@
 $(FUZZ_B)/fuzz_checkpoint: fuzz/fuzz_checkpoint.c fuzz/fuzz_common.h $(FUZZ_LIB_SRC)
+	@mkdir -p $(FUZZ_B)
+	$(FUZZ_CC) $(FUZZ_FLAGS) -Ilib/include -DSC_REAL_DOUBLE=1 -Ifuzz $< $(FUZZ_LIB_SRC) -lm -o $@
+$(FUZZ_B)/fuzz_config: fuzz/fuzz_config.c fuzz/fuzz_common.h $(FUZZ_LIB_SRC)
 	@mkdir -p $(FUZZ_B)
 	$(FUZZ_CC) $(FUZZ_FLAGS) -Ilib/include -DSC_REAL_DOUBLE=1 -Ifuzz $< $(FUZZ_LIB_SRC) -lm -o $@
 $(FUZZ_B)/fuzz_checkpoint_semantic: fuzz/fuzz_checkpoint.c fuzz/fuzz_common.h $(FUZZ_LIB_SRC)

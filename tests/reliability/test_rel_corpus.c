@@ -20,6 +20,7 @@
 
 int fuzz_intake_one(const uint8_t *data, size_t size);
 int fuzz_checkpoint_one(const uint8_t *data, size_t size);
+int fuzz_config_one(const uint8_t *data, size_t size);
 int fuzz_wire_one(const uint8_t *data, size_t size);
 int fuzz_log_one(const uint8_t *data, size_t size);
 
@@ -101,6 +102,12 @@ static void test_fuzz_corpus_checkpoint(void **state)
     assert_true(replay("checkpoint", fuzz_checkpoint_one) > 0);
 }
 
+static void test_fuzz_corpus_config(void **state)
+{
+    (void)state;
+    assert_true(replay("config", fuzz_config_one) > 0);
+}
+
 static void test_fuzz_corpus_wire(void **state)
 {
     (void)state;
@@ -118,6 +125,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_fuzz_corpus_intake),
         cmocka_unit_test(test_fuzz_corpus_checkpoint),
+        cmocka_unit_test(test_fuzz_corpus_config),
         cmocka_unit_test(test_fuzz_corpus_wire),
         cmocka_unit_test(test_fuzz_corpus_log),
     };

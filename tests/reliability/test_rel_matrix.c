@@ -503,10 +503,19 @@ static void c_gc(sc_config_t *c) { c->gyrocompass = 2; }
 static void c_lo(sc_config_t *c) { c->dtheta_lsb_lo = (sc_real_t)NAN; }
 static void c_lsb(sc_config_t *c) { c->dv_lsb = (sc_real_t)INFINITY; }
 static void c_sing(sc_config_t *c) { c->p0[SC_X_ACC_GAMMA] = (sc_real_t)-1e6; } /* scale -1 */
+static void c_tiny(sc_config_t *c) { c->sigma0[SC_X_GYRO_THETA] = (sc_real_t)1e-30; }
+/* no count between the plausible limits (found by fuzz_config) */
+static void c_counts(sc_config_t *c)
+{
+    c->temp_lsb_c = 1;
+    c->thermal.min_c = (sc_real_t)10.2;
+    c->thermal.max_c = (sc_real_t)10.8;
+}
 static void test_H04_unusable_configurations_are_refused(void **state)
 {
     static const cfg_mut_t muts[] = {c_arw, c_vrw, c_gate, c_period, c_p0, c_tref, c_sig_neg,
-                                     c_sig_big, c_bridge, c_groups, c_gc, c_lo, c_lsb, c_sing};
+                                     c_sig_big, c_bridge, c_groups, c_gc, c_lo, c_lsb, c_sing,
+                                     c_tiny, c_counts};
     static sc_calib_t c;
     sc_config_t cfg;
     size_t k;
