@@ -365,52 +365,42 @@ SC_SMALL static void put_gyro(sc_model_rows_t *o, int k, const sc_real_t b[3], c
     o->H[1 * NS + k] += g_mg_per_rad * bh[0];
 }
 
-SC_SMALL sc_status_t sc_model_build(const sc_model_acc_t *a, const sc_comp_t *c,
-                           const sc_model_temps_t *t, const sc_model_env_t *env,
-                           const sc_real_t dv_ref[3], sc_model_rows_t *o)
+/* A = I - [u^ x] T and the attitude columns of H: z = xbar x f_ref ->
+ * E: +g xbar_N, N: -g xbar_E, with xbar = (I + [u^ x] T / 2) x(t1): the
+ * Earth-rate drift of x within the interval, seen at its mean time. */
+SC_SMALL static void frame_rows(sc_model_rows_t *o, const sc_real_t u_hat[3], sc_real_t T,
+                                sc_real_t g_mg_per_rad)
 {
-    const sc_real_t mg = si(SC_X_ACC_BIAS);
-    sc_real_t T, g_mg_per_rad, col[3], colt[3], bcol[3][3], bcolt[3][3], acol[3];
-    int i, j, r;
-    if (a == NULL || c == NULL || t == NULL || env == NULL || dv_ref == NULL || o == NULL) {
-        return SC_E_ARG;
-    }
-    if (a->n <= 0 || !(a->T > SC_R(0.0)) || !a->finished) {
-        return SC_E_STATE;
-    }
-    T = a->T;
-    g_mg_per_rad = env->gravity / mg;
-    (void)memset(o, 0, sizeof *o);
-
-    {
-        sc_real_t S[9]; /* [u^ x] */
-        sc_mat3_skew(env->u_hat, S);
-        /* A = I - [u^ x] T */
-        for (r = 0; r < 3; r++) {
-            for (j = 0; j < 3; j++) {
-                o->phi_top[r * NS + j] = (r == j ? SC_R(1.0) : SC_R(0.0)) - S[3 * r + j] * T;
-            }
-        }
-        /* Attitude columns of H: z = xbar x f_ref -> E: +g xbar_N, N: -g xbar_E,
-         * with xbar = (I + [u^ x] T / 2) x(t1): the Earth-rate drift of x
-         * within the interval, seen at its mean time. */
+    sc_real_t S[9]; /* [u^ x] */
+    int r, j;
+    sc_mat3_skew(u_hat, S);
+    for (r = 0; r < 3; r++) {
         for (j = 0; j < 3; j++) {
-            const sc_real_t m_nj = (j == 1 ? SC_R(1.0) : SC_R(0.0)) + SC_R(0.5) * T * S[3 + j];
-            const sc_real_t m_ej = (j == 0 ? SC_R(1.0) : SC_R(0.0)) + SC_R(0.5) * T * S[j];
-            o->H[0 * NS + SC_X_ATT + j] = g_mg_per_rad * si(SC_X_ATT + j) * m_nj;
-            o->H[1 * NS + SC_X_ATT + j] = -g_mg_per_rad * si(SC_X_ATT + j) * m_ej;
+            o->phi_top[r * NS + j] = (r == j ? SC_R(1.0) : SC_R(0.0)) - S[3 * r + j] * T;
         }
     }
+    for (j = 0; j < 3; j++) {
+        const sc_real_t m_nj = (j == 1 ? SC_R(1.0) : SC_R(0.0)) + SC_R(0.5) * T * S[3 + j];
+        const sc_real_t m_ej = (j == 0 ? SC_R(1.0) : SC_R(0.0)) + SC_R(0.5) * T * S[j];
+        o->H[0 * NS + SC_X_ATT + j] = g_mg_per_rad * si(SC_X_ATT + j) * m_nj;
+        o->H[1 * NS + SC_X_ATT + j] = -g_mg_per_rad * si(SC_X_ATT + j) * m_ej;
+    }
+}
 
-    /* Horizontal Earth-rate error: dx/dt += du (rad/s per rad/s) */
+/* The gyro groups' (and the horizontal Earth-rate error's) columns of
+ * F's attitude rows, through put_gyro. */
+SC_SMALL static void gyro_columns(sc_model_rows_t *o, const sc_model_acc_t *a, const sc_comp_t *c,
+                                  const sc_model_temps_t *t, sc_real_t T, sc_real_t g_mg_per_rad)
+{
+    sc_real_t col[3], colt[3], bcol[3][3], bcolt[3][3];
+    int i, j, r;
+    /* horizontal Earth-rate error: dx/dt += du (rad/s per rad/s) */
     for (i = 0; i < 2; i++) {
         sc_real_t b[3] = {0, 0, 0}, bt[3] = {0, 0, 0};
         b[i] = T;
         bt[i] = SC_R(0.5) * T * T;
         put_gyro(o, SC_X_EARTH + i, b, bt, T, g_mg_per_rad);
     }
-
-    /* Gyro groups */
     for (i = 0; i < 3; i++) {
         g0_through_m(a->G0, c->Mg, i, bcol[i]);
         g0_through_m(a->G0t, c->Mg, i, bcolt[i]);
@@ -443,8 +433,16 @@ SC_SMALL sc_status_t sc_model_build(const sc_model_acc_t *a, const sc_comp_t *c,
 #endif
         }
     }
+}
 
-    /* Accelerometer groups: H = (1/T) sum C' Ma J, in mg per internal unit */
+/* The accelerometer groups' columns of H = (1/T) sum C' Ma J, in mg per
+ * internal unit (and the lever arm's). */
+SC_SMALL static void acc_columns(sc_model_rows_t *o, const sc_model_acc_t *a, const sc_comp_t *c,
+                                 const sc_model_temps_t *t, sc_real_t T)
+{
+    const sc_real_t mg = si(SC_X_ACC_BIAS);
+    sc_real_t acol[3];
+    int i, r;
     for (i = 0; i < 3; i++) {
         g0_through_m(a->G0, c->Ma, i, acol);
         for (r = 0; r < 3; r++) {
@@ -464,7 +462,6 @@ SC_SMALL sc_status_t sc_model_build(const sc_model_acc_t *a, const sc_comp_t *c,
             }
         }
     }
-
 #if SC_WITH_LEVER
     for (i = 0; i < 3; i++) {
         for (r = 0; r < 3; r++) {
@@ -472,45 +469,50 @@ SC_SMALL sc_status_t sc_model_build(const sc_model_acc_t *a, const sc_comp_t *c,
         }
     }
 #endif
+}
 
-    /* Measurement. The horizontal components carry the attitude. The third
-     * is the magnitude of the mean specific force, not its vertical
-     * component: in a pure rotation |C' f^| = |f_ref + C df| whatever the
-     * attitude, so the vertical channel is free of the -g |x_h|^2 / 2 term
-     * that the linear model misses. That term matters: a tilt about the
-     * table axis can stay unresolved at several mrad for a whole cycle
-     * (MEMS grade), which is 40-160 ug of systematic error. Its row is
-     * the accelerometer rows projected on the measured up direction. */
-    {
-        sc_real_t f[3], up[3], fn;
-        for (r = 0; r < 3; r++) {
-            f[r] = dv_ref[r] / T;
-        }
-        fn = sc_vec3_norm(f);
-        if (!(fn > SC_R(0.0)) || !sc_isfinite(fn)) {
-            return SC_E_NAN;
-        }
-        for (r = 0; r < 3; r++) {
-            up[r] = f[r] / fn;
-        }
-        o->z[0] = f[0] / mg;
-        o->z[1] = f[1] / mg;
-        o->z[2] = (fn - env->gravity) / mg;
-        for (i = 0; i < NS; i++) {
-            bool acc = (i >= SC_X_ACC_BIAS && i < SC_X_GYRO_BIAS)
-                       || (i >= SC_X_ACC_BIAS_TC && i < SC_X_GYRO_BIAS_TC);
-#if SC_WITH_LEVER
-            acc = acc || (i >= SC_X_LEVER && i < SC_X_LEVER + 3);
-#endif
-            o->H[2 * NS + i] = acc ? up[0] * o->H[i] + up[1] * o->H[NS + i] + up[2] * o->H[2 * NS + i]
-                                   : SC_R(0.0);
-        }
+/* The measurement. The horizontal components carry the attitude. The third
+ * is the magnitude of the mean specific force, not its vertical component:
+ * in a pure rotation |C' f^| = |f_ref + C df| whatever the attitude, so the
+ * vertical channel is free of the -g |x_h|^2 / 2 term that the linear model
+ * misses (a tilt about the table axis can stay unresolved at several mrad
+ * for a whole cycle). Its row is the accelerometer rows projected on the
+ * measured up direction. SC_E_NAN for a zero or non-finite mean force. */
+SC_SMALL static sc_status_t measurement(sc_model_rows_t *o, const sc_real_t dv_ref[3], sc_real_t T,
+                                        sc_real_t gravity)
+{
+    const sc_real_t mg = si(SC_X_ACC_BIAS);
+    sc_real_t f[3], up[3], fn;
+    int i, r;
+    for (r = 0; r < 3; r++) {
+        f[r] = dv_ref[r] / T;
     }
-    o->r_mg2 = (env->acc_vrw * env->acc_vrw / T
-                + env->dv_lsb * env->dv_lsb / (SC_R(6.0) * T * T)) / (mg * mg);
-    o->q_att_mrad2 = env->gyro_arw * env->gyro_arw * T / (si(SC_X_ATT) * si(SC_X_ATT));
-    o->r3_mg2 = o->r_mg2;
+    fn = sc_vec3_norm(f);
+    if (!(fn > SC_R(0.0)) || !sc_isfinite(fn)) {
+        return SC_E_NAN;
+    }
+    for (r = 0; r < 3; r++) {
+        up[r] = f[r] / fn;
+    }
+    o->z[0] = f[0] / mg;
+    o->z[1] = f[1] / mg;
+    o->z[2] = (fn - gravity) / mg;
+    for (i = 0; i < NS; i++) {
+        bool acc = (i >= SC_X_ACC_BIAS && i < SC_X_GYRO_BIAS)
+                   || (i >= SC_X_ACC_BIAS_TC && i < SC_X_GYRO_BIAS_TC);
+#if SC_WITH_LEVER
+        acc = acc || (i >= SC_X_LEVER && i < SC_X_LEVER + 3);
+#endif
+        o->H[2 * NS + i] = acc ? up[0] * o->H[i] + up[1] * o->H[NS + i] + up[2] * o->H[2 * NS + i]
+                               : SC_R(0.0);
+    }
+    return SC_OK;
+}
 
+/* SC_OK if every element of z, phi_top and H is finite. */
+SC_SMALL static sc_status_t all_finite(const sc_model_rows_t *o)
+{
+    int i;
     for (i = 0; i < 3; i++) {
         if (!sc_isfinite(o->z[i])) {
             return SC_E_NAN;
@@ -527,6 +529,36 @@ SC_SMALL sc_status_t sc_model_build(const sc_model_acc_t *a, const sc_comp_t *c,
         }
     }
     return SC_OK;
+}
+
+SC_SMALL sc_status_t sc_model_build(const sc_model_acc_t *a, const sc_comp_t *c,
+                                    const sc_model_temps_t *t, const sc_model_env_t *env,
+                                    const sc_real_t dv_ref[3], sc_model_rows_t *o)
+{
+    const sc_real_t mg = si(SC_X_ACC_BIAS);
+    sc_real_t T, g_mg_per_rad;
+    sc_status_t st;
+    if (a == NULL || c == NULL || t == NULL || env == NULL || dv_ref == NULL || o == NULL) {
+        return SC_E_ARG;
+    }
+    if (a->n <= 0 || !(a->T > SC_R(0.0)) || !a->finished) {
+        return SC_E_STATE;
+    }
+    T = a->T;
+    g_mg_per_rad = env->gravity / mg;
+    (void)memset(o, 0, sizeof *o);
+    frame_rows(o, env->u_hat, T, g_mg_per_rad);
+    gyro_columns(o, a, c, t, T, g_mg_per_rad);
+    acc_columns(o, a, c, t, T);
+    st = measurement(o, dv_ref, T, env->gravity);
+    if (st != SC_OK) {
+        return st;
+    }
+    o->r_mg2 = (env->acc_vrw * env->acc_vrw / T
+                + env->dv_lsb * env->dv_lsb / (SC_R(6.0) * T * T)) / (mg * mg);
+    o->q_att_mrad2 = env->gyro_arw * env->gyro_arw * T / (si(SC_X_ATT) * si(SC_X_ATT));
+    o->r3_mg2 = o->r_mg2;
+    return all_finite(o);
 }
 
 SC_COLD int sc_model_magnitude(const sc_real_t Pt[4], const sc_real_t x_tilt[2], sc_real_t gravity,
