@@ -342,7 +342,10 @@ static void test_dead_temperature_sensors_fix_the_temperature_groups(void **stat
     printf("    all temperature channels dead: %u cycles measured at t_ref, temperature groups "
            "largest sigma0/sigma %.4f, the others up to %.0f\n",
            g_out.res.counters.no_temperature, worst_t, best_other);
-    assert_true(worst_t < 1.0001);
+    /* their columns are exactly zero; what moves their sigmas is the
+     * float32 round-off of the Bierman update's d_j alpha_{j-1} / alpha_j
+     * on states it does not touch (1e-4 over 66,000 updates; double: 0) */
+    assert_true(worst_t < 1.001);
     assert_true(best_other > 10.0);
 }
 
