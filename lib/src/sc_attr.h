@@ -26,8 +26,11 @@
  * too, because on the Cortex-M4F it also runs in fewer instructions that
  * way (no cache, cheap branches, and fewer spills without -O2's scheduling
  * and inlining: make target-bench, filter_cycle at -O2 and -Os); the
- * per-sample path keeps -O2. */
-#if defined(__clang__)
+ * per-sample path keeps -O2. On other targets (the x86 host build, where
+ * -O2 is the faster) it does nothing. */
+#if !defined(__arm__)
+#define SC_SMALL /* measured on the Cortex-M4F only: elsewhere -O2 as built */
+#elif defined(__clang__)
 #define SC_SMALL __attribute__((minsize))
 #elif defined(__GNUC__)
 #define SC_SMALL __attribute__((optimize("Os")))
