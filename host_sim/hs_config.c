@@ -30,10 +30,11 @@ static const struct {
     {"gyro.bias_tc", SC_GROUP_GYRO_BIAS_TC},
     {"gyro.scale_tc", SC_GROUP_GYRO_SCALE_TC},
     {"gyro.bias_tdot", SC_GROUP_GYRO_BIAS_TDOT},
-#if SC_WITH_GSENS && !SC_WITH_LEVER
-    /* with the lever arm as well, the library's group bit of gyro.gsens
-     * also covers lever.* (sc_calib.c group_of): not offered then */
+#if SC_WITH_GSENS
     {"gyro.gsens", SC_GROUP_GYRO_GSENS},
+#endif
+#if SC_WITH_LEVER
+    {"lever", SC_GROUP_LEVER},
 #endif
 };
 #define N_GROUPS ((int)(sizeof k_groups / sizeof k_groups[0]))
@@ -236,9 +237,10 @@ static int apply(hs_config_t *hc, char **w, int nw, int line, sc_grade_t base, i
     if (strcmp(k, "estimate") == 0) {
         uint32_t bit;
         if (group_of(w[1], &bit) != 0) {
-            if (strncmp(w[1], "lever", 5) == 0) {
-                snprintf(why, WHY, "estimate %s: the library has no group switch for the lever "
-                                   "arm (it is estimated whenever it is built in)",
+            if (strncmp(w[1], "lever", 5) == 0 || strncmp(w[1], "gyro.gsens", 10) == 0) {
+                snprintf(why, WHY, "estimate %s: not a group of this build (lever needs a "
+                                   "library built with SC_WITH_LEVER=1, gyro.gsens with "
+                                   "SC_WITH_GSENS=1)",
                          w[1]);
             } else {
                 snprintf(why, WHY, "estimate: unknown group '%s' (acc.bias, acc.gamma, "

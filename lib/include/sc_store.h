@@ -181,7 +181,7 @@ sc_status_t sc_store_load_result(const sc_store_cfg_t *cfg, sc_store_result_t *r
 /*
  * sc_checkpoint_save into scratch (cap >= sc_checkpoint_size() bytes), then
  * sc_store_save as SC_STORE_TYPE_CHECKPOINT. The scratch buffer is the
- * price of keeping the checkpoint format in sc_calib.c; it may be any RAM
+ * price of keeping the checkpoint format in sc_checkpoint.c; it may be any RAM
  * that is free at that moment. Errors of both.
  */
 sc_status_t sc_store_save_checkpoint(const sc_store_cfg_t *cfg, const sc_calib_t *c,

@@ -160,7 +160,7 @@ static void test_every_refusal_names_file_and_line(void **state)
         {"p0 gyro.bias.x abc\n", 1, "not a finite number: 'abc'"},
         {"estimate gyro.bias_tdot maybe\n", 1, "yes or no, not 'maybe'"},
         {"estimate gyro.bias_tdo no\n", 1, "unknown group 'gyro.bias_tdo'"},
-        {"estimate lever no\n", 1, "no group switch for the lever arm"},
+        {"estimate lever no\n", 1, "not a group of this build"},
         {"estimate gyro.bias_tdot\n", 1, "'estimate GROUP yes|no'"},
         {"gyro_arw -1e-6\n", 1, "a noise density > 0"},
         {"acc_vrw 0\n", 1, "a noise density > 0"},
