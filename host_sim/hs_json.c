@@ -134,19 +134,21 @@ static void unit(FILE *f, const hs_units_t *t, const hs_unit_t *u, const sc_resu
             r->phase == SC_PHASE_RUNNING ? "running" : "wait_static",
             sc_health_str(r->health));
     /* the imu_config_t the unit was configured with, as received */
-    fputs("     \"stream\": {\"sample_rate_hz\": ", f);
-    num(f, u->stream.sample_rate_hz, 17);
-    fputs(", \"dtheta_lsb\": ", f);
-    num(f, u->stream.dtheta_lsb, 17);
-    fputs(", \"dv_lsb\": ", f);
-    num(f, u->stream.dv_lsb, 17);
-    fputs(", \"temp_lsb\": ", f);
-    num(f, u->stream.temp_lsb, 17);
-    fputs(", \"latitude\": ", f);
-    num(f, u->stream.latitude, 17);
-    fputs(", \"gravity\": ", f);
-    num(f, u->stream.gravity, 17);
-    fputs("},\n", f);
+    {
+        const struct {
+            const char *key;
+            double v;
+        } st[] = {{"sample_rate_hz", u->stream.sample_rate_hz}, {"dtheta_lsb", u->stream.dtheta_lsb},
+                  {"dv_lsb", u->stream.dv_lsb}, {"temp_lsb", u->stream.temp_lsb},
+                  {"latitude", u->stream.latitude}, {"gravity", u->stream.gravity}};
+        size_t i;
+        fputs("     \"stream\": {", f);
+        for (i = 0; i < sizeof st / sizeof st[0]; i++) {
+            fprintf(f, "%s\"%s\": ", i > 0 ? ", " : "", st[i].key);
+            num(f, st[i].v, 17);
+        }
+        fputs("},\n", f);
+    }
     not_estimated(f, r);
     counters(f, c);
     fprintf(f,

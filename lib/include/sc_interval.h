@@ -34,7 +34,7 @@ sc_status_t sc_interval_integrate(sc_instance_t *c, const int32_t dtheta_counts[
                                   const int32_t dv_counts[3], int32_t dt_us);
 
 /* Closes the interval at t_us (it is filter_period_us long): latches it if
- * the latch is free (else it grows, counted), applies the feedback, starts
+ * the latch is empty (else it grows, counted), applies the feedback, starts
  * the next. */
 void sc_interval_close(sc_instance_t *c, int64_t t_us);
 

@@ -116,7 +116,7 @@ SC_COLD static SC_NOINLINE void release_scale_products(sc_instance_t *c, const s
     }
 }
 
-/* The horizontal Earth rate's magnitude is known, U = Omega cos(phi); only
+/* The horizontal Earth rate's magnitude is known, U = Omega cos phi; only
  * its direction (the azimuth) is not. The two Earth-rate states keep the
  * error model linear whatever the azimuth, but alone they drop that fact,
  * and with it the gyro bias along the horizontal Earth rate whenever a

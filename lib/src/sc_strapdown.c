@@ -149,7 +149,7 @@ static void ff_quat_mul(const sc_ff_t p[4], const sc_ff_t q[4], sc_ff_t out[4])
     }
 }
 
-/* Normalises q: one float-float Newton step for 1/sqrt(|q|^2) from the
+/* Normalises q: one float-float Newton step for |q|^-1 from the
  * float estimate (quadratic convergence: u -> u^2). */
 SC_COLD static sc_status_t ff_quat_normalize(sc_ff_t q[4])
 {

@@ -67,8 +67,14 @@ SC_COLD sc_status_t sc_thermal_tune_for_lag(sc_thermal_config_t *cfg, sc_real_t 
 
 SC_COLD sc_status_t sc_thermal_config_check(const sc_thermal_config_t *cfg)
 {
+    sc_thermal_consts_t k;
+    return sc_thermal_consts(cfg, &k);
+}
+
+SC_COLD sc_status_t sc_thermal_consts(const sc_thermal_config_t *cfg, sc_thermal_consts_t *k)
+{
     sc_real_t vmin, vmax;
-    if (cfg == NULL) {
+    if (cfg == NULL || k == NULL) {
         return SC_E_ARG;
     }
     if (!noise_ok(cfg->lsb_c, cfg->noise_c) || !sc_isfinite(cfg->rate_psd) ||
@@ -78,22 +84,9 @@ SC_COLD sc_status_t sc_thermal_config_check(const sc_thermal_config_t *cfg)
         cfg->gap_us > GAP_US_MAX || cfg->stuck_us <= 0) {
         return SC_E_ARG;
     }
-    vmin = -sc_floor(-cfg->min_c / cfg->lsb_c);
-    vmax = sc_floor(cfg->max_c / cfg->lsb_c);
-    if (vmin > (sc_real_t)COUNT_MAX || vmax < (sc_real_t)COUNT_MIN) {
-        return SC_E_ARG;
-    }
-    return SC_OK;
-}
-
-SC_COLD sc_status_t sc_thermal_consts(const sc_thermal_config_t *cfg, sc_thermal_consts_t *k)
-{
-    sc_real_t vmin, vmax;
-    if (k == NULL || sc_thermal_config_check(cfg) != SC_OK) {
-        return SC_E_ARG;
-    }
-    /* plausible counts: ceil(min/lsb) .. floor(max/lsb), inside the int16
-     * range without its full-scale codes (sc_thermal_config_check) */
+    /* plausible counts: the ceiling of min/lsb to the floor of max/lsb,
+     * clamped to the int16 range without its full-scale codes; none left
+     * (the limits outside that range, or no count between them) refuses */
     vmin = -sc_floor(-cfg->min_c / cfg->lsb_c);
     vmax = sc_floor(cfg->max_c / cfg->lsb_c);
     if (vmin < (sc_real_t)COUNT_MIN) {
