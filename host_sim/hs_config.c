@@ -52,11 +52,11 @@ static const char *const k_bi_keys[] = {
 
 static const char *const k_keys[] = {
     "grade", "sigma0", "p0", "estimate", "gyro_arw", "acc_vrw", "t_ref", "filter_period_us",
-    "gate_chi2", "align_s", "max_bridge", "gyrocompass",
+    "gate_chi2", "align_s", "max_bridge", "gyrocompass", "motion",
 };
 #define KNOWN_KEYS                                                                            \
     "grade, sigma0, p0, estimate, gyro_arw, acc_vrw, t_ref, filter_period_us, gate_chi2, "    \
-    "align_s, max_bridge, gyrocompass"
+    "align_s, max_bridge, gyrocompass, motion"
 
 static int in_list(const char *s, const char *const *list, size_t count)
 {
@@ -220,7 +220,7 @@ static int apply(hs_config_t *hc, char **w, int nw, int line, sc_grade_t base, i
             return -1;
         }
         if (sch_text_grade(w[1], &g) != 0) {
-            snprintf(why, WHY, "grade: nav or mems, not '%s'", w[1]);
+            snprintf(why, WHY, "grade: nav, mems or consumer, not '%s'", w[1]);
             return -1;
         }
         if (grade_given && g != base) {
@@ -262,7 +262,14 @@ static int apply(hs_config_t *hc, char **w, int nw, int line, sc_grade_t base, i
             snprintf(why, WHY, "gyrocompass: yes or no, not '%s'", w[1]);
             return -1;
         }
-        c->gyrocompass = b;
+        c->gyrocompass = (int16_t)b;
+        return 0;
+    }
+    if (strcmp(k, "motion") == 0) {
+        if (sch_text_motion(w[1], &c->motion) != 0) {
+            snprintf(why, WHY, "motion: table or hand, not '%s'", w[1]);
+            return -1;
+        }
         return 0;
     }
     if (strcmp(k, "filter_period_us") == 0 || strcmp(k, "align_s") == 0 ||

@@ -109,11 +109,11 @@ static void counters(FILE *f, const sc_counters_t *c)
             "\"time_anomalies\": %u, \"realignments\": %u, \"cycles\": %u, "
             "\"late_cycles\": %u, \"meas_used\": %u, \"meas_rejected\": %u, "
             "\"numeric_errors\": %u, \"temp_substituted\": %u, \"no_temperature\": %u, "
-            "\"reinflations\": %u, \"innov_biased\": %u},\n",
+            "\"reinflations\": %u, \"innov_biased\": %u, \"moving\": %u},\n",
             c->samples, c->used, c->lost, c->bridged, c->rej_status, c->rej_duplicate,
             c->rej_order, c->rej_range, c->time_anomalies, c->realignments, c->cycles,
             c->late_cycles, c->meas_used, c->meas_rejected, c->numeric_errors,
-            c->temp_substituted, c->no_temperature, c->reinflations, c->innov_biased);
+            c->temp_substituted, c->no_temperature, c->reinflations, c->innov_biased, c->moving);
 }
 
 static void unit(FILE *f, const hs_units_t *t, const hs_unit_t *u, const sc_result_t *r)

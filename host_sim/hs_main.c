@@ -233,6 +233,7 @@ int main(int argc, char **argv)
         }
     }
     units->apriori = o.config_path != NULL ? &o.config.cfg : NULL; /* after any resume */
+    units->motion = o.motion;
     rc = open_inputs(&run, &o, &in);
     if (rc == 0) {
         rc = run_loop(&run, &in, &o, &pr);

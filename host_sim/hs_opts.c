@@ -9,6 +9,7 @@ void hs_opts_default(hs_opts_t *o)
 {
     memset(o, 0, sizeof *o);
     o->grade = SC_GRADE_NAV;
+    o->motion = -1;
     o->tick_s = 1.0;
     o->progress = -1;
     o->checkpoint_every_s = 60.0;
@@ -22,8 +23,10 @@ void hs_opts_usage(FILE *f)
           "until control_t \"end\", or from an LCM log file as fast as possible.\n"
           "  --lcm [URL]        live LCM (default URL: $LCM_DEFAULT_URL or LCM's default)\n"
           "  --log FILE         an LCM log file (lcm-logger format); deterministic\n"
-          "  --grade nav|mems   a priori model (default nav); the sensor LSBs, rate,\n"
-          "                     latitude and gravity always come from imu_config_t\n"
+          "  --grade nav|mems|consumer  a priori model (default nav); the sensor LSBs,\n"
+          "                     rate, latitude and gravity always come from imu_config_t\n"
+          "  --motion table|hand  how the unit moves (default table, or the --config file's):\n"
+          "                     hand = moved (and translated) by a hand, measured at rest only\n"
           "  --out FILE.json    the result (INTERFACES.md)\n"
           "  --trace FILE.csv   estimate and sigma of every parameter, every tick\n"
           "  --publish [URL]    with --log: publish SELFCAL_ESTIMATE on LCM too\n"
@@ -109,7 +112,8 @@ int hs_opts_parse(int argc, char **argv, hs_opts_t *o, char *err, size_t n)
             return -1;
         } else {
             i++;
-            if (name_ok(a, v, strcmp(a, "--grade") == 0 ? 16 : HS_PATH_MAX, err, n) != 0) {
+            if (name_ok(a, v, strcmp(a, "--grade") == 0 || strcmp(a, "--motion") == 0 ? 16 : HS_PATH_MAX,
+                        err, n) != 0) {
                 return -1;
             }
             if (strcmp(a, "--log") == 0) {
@@ -132,7 +136,12 @@ int hs_opts_parse(int argc, char **argv, hs_opts_t *o, char *err, size_t n)
             } else if (strcmp(a, "--grade") == 0) {
                 o->grade_given = 1;
                 if (sch_text_grade(v, &o->grade) != 0) {
-                    snprintf(err, n, "--grade: nav or mems, not '%s'", v);
+                    snprintf(err, n, "--grade: nav, mems or consumer, not '%s'", v);
+                    return -1;
+                }
+            } else if (strcmp(a, "--motion") == 0) {
+                if (sch_text_motion(v, &o->motion) != 0) {
+                    snprintf(err, n, "--motion: table or hand, not '%s'", v);
                     return -1;
                 }
             } else if (strcmp(a, "--tick") == 0) {

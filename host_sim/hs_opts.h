@@ -14,6 +14,7 @@ typedef struct {
     const char *url;
     const char *log_path;     /* --log FILE */
     sc_grade_t grade;         /* a priori model (default nav) */
+    int16_t motion;           /* --motion: SC_MOTION_*, -1 not given */
     const char *out_json;     /* --out FILE.json */
     const char *trace_csv;    /* --trace FILE.csv */
     int publish;              /* --log: also publish SELFCAL_ESTIMATE on LCM */

@@ -98,6 +98,10 @@ static void unit_report(FILE *f, const hs_units_t *t, const hs_unit_t *u)
                "numeric errors %u, re-alignments %u\n",
             c->cycles, c->late_cycles, c->meas_used, c->meas_rejected, c->numeric_errors,
             c->realignments);
+    if (c->moving > 0u) {
+        fprintf(f, "  moved by a hand (motion hand): %u of %u cycles not wholly at rest, "
+                   "propagated only\n", c->moving, c->cycles);
+    }
     fprintf(f, "  filter health: %s%s (covariance re-inflations %u, biased-innovation episodes "
                "%u, mean nu^2/s %.2f)\n",
             sc_health_str(r.health),

@@ -11,6 +11,7 @@ void hs_units_init(hs_units_t *t, sc_grade_t grade, int64_t tick_period_us, hs_t
 {
     memset(t, 0, sizeof *t);
     t->grade = grade;
+    t->motion = -1;
     t->tick_period_us = tick_period_us;
     t->tick = tick;
     t->tick_user = user;
@@ -90,6 +91,9 @@ static sc_calib_t *start_calibration(const hs_units_t *t, const hs_stream_cfg_t 
     c.temp_lsb_c = (sc_real_t)s->temp_lsb;
     c.latitude_rad = (sc_real_t)s->latitude;
     c.gravity = (sc_real_t)s->gravity;
+    if (t->motion >= 0) {
+        c.motion = t->motion;
+    }
     cal = malloc(sizeof *cal);
     if (cal == NULL || sc_init(cal, &c) != SC_OK) {
         free(cal);

@@ -82,6 +82,7 @@ typedef struct hs_units {
     hs_unit_t unit[HS_MAX_UNITS];   /* sorted by unit_id */
     int n;
     sc_grade_t grade;               /* a priori model of every unit */
+    int16_t motion;                 /* SC_MOTION_* over the a priori model's; -1: keep it */
     const sc_config_t *apriori;     /* NULL: the grade's defaults; else this model
                                        (host_sim --config), stream fields replaced */
     int64_t tick_period_us;

@@ -69,6 +69,14 @@
 #define SC_GROUP_TEMPERATURE (SC_GROUP_ACC_BIAS_TC | SC_GROUP_ACC_SCALE_TC | SC_GROUP_GYRO_BIAS_TC \
                               | SC_GROUP_GYRO_SCALE_TC | SC_GROUP_GYRO_BIAS_TDOT)
 
+/* How the unit moves, which decides where the interval measurement's model
+ * (rotation about a fixed point) holds. TABLE: everywhere (a turntable, or
+ * a unit at rest). HAND: only at rest (moved by a hand, which translates it
+ * too): an interval is measured only when the rest detector saw the whole of
+ * it at rest, else it only propagates (counted: sc_counters_t.moving). */
+#define SC_MOTION_TABLE 0
+#define SC_MOTION_HAND 1
+
 typedef struct {
     sc_grade_t grade;           /* nominal a priori model (docs/MODEL.md) */
     /* the sensor stream (imu_config_t) */
@@ -88,7 +96,8 @@ typedef struct {
     sc_real_t gyro_arw;         /* rad/sqrt(s) */
     sc_real_t acc_vrw;          /* (m/s)/sqrt(s) */
     sc_real_t gate_chi2;        /* innovation gate per component (default 25 = 5 sigma) */
-    int gyrocompass;            /* 1: initial azimuth from the Earth rate (nav) */
+    int16_t gyrocompass;        /* 1: initial azimuth from the Earth rate (nav) */
+    int16_t motion;             /* SC_MOTION_TABLE (default) or SC_MOTION_HAND */
     int32_t align_s;            /* static time needed before the filter starts, 1..3600 s (default 10) */
     int32_t max_bridge;         /* lost samples bridged by interpolation (default 5) */
     sc_real_t max_rate;         /* rad/s, larger increments are absurd (default 20; 0 < . < 1e4) */
@@ -134,6 +143,7 @@ typedef struct {
                                    unobserved (sc_result_t.groups_unobserved) */
     uint32_t reinflations;      /* covariance re-inflated or frame states reset (health) */
     uint32_t innov_biased;      /* episodes of biased innovations (health) */
+    uint32_t moving;            /* SC_MOTION_HAND: intervals not wholly at rest, propagated only */
 } sc_counters_t;
 
 /* What the filter's own statistics say about the result (sc_step). */
@@ -262,7 +272,7 @@ sc_status_t sc_compensate(const sc_coeffs_t *k, const sc_real_t dtheta_lsb,
 
 /* Checkpoint: the whole state, versioned, with a CRC-32. */
 #define SC_CHECKPOINT_MAGIC 0x53434B50u /* "SCKP" */
-#define SC_CHECKPOINT_VERSION 5u
+#define SC_CHECKPOINT_VERSION 6u
 size_t sc_checkpoint_size(void);
 /* Writes sc_checkpoint_size() bytes; SC_E_ARG if cap is smaller. */
 sc_status_t sc_checkpoint_save(const sc_calib_t *c, uint8_t *buf, size_t cap, size_t *len);

@@ -65,6 +65,7 @@
  * Earth-rate states carry the heading, docs/MODEL.md). */
 #define SC_TILT_SIGMA0_NAV_MRAD SC_R(5.0)
 #define SC_TILT_SIGMA0_MEMS_MRAD SC_R(30.0)
+#define SC_TILT_SIGMA0_CONSUMER_MRAD SC_R(100.0)
 #define SC_AZIMUTH_SIGMA0_MRAD SC_R(0.01)
 
 /* Largest sc_config_t.max_bridge: bridging is done inside one sc_push_imu,

@@ -54,8 +54,9 @@ typedef struct {
     int64_t interval_start_us;
     sc_real_t duration_s;           /* time covered by integrated samples */
     /* the latched interval, waiting for sc_step */
-    int32_t pending;
-    int32_t att_applied;            /* the latch's attitude feedback was taken */
+    int16_t pending;
+    uint8_t att_applied;            /* the latch's attitude feedback was taken */
+    uint8_t moving_latched;         /* SC_MOTION_HAND: not wholly at rest, propagate only */
     sc_model_acc_t acc_latched;
     sc_real_t dv_ref_latched[3];
     sc_model_temps_t temps_latched;

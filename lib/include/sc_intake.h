@@ -103,7 +103,6 @@ typedef struct {
     int32_t run_blocks;
     int32_t run_samples;
     sc_real_t ref_f[3];              /* mean specific force of the run's first block */
-    int32_t has_prev;
 } sc_rest_t;
 
 /* The detector's thresholds for a configuration (docs/MODEL.md "Rest"). */

@@ -43,7 +43,12 @@ typedef enum {
 const char *sc_status_str(sc_status_t s);
 
 /* Nominal grades (docs/MODEL.md "Nominal grades"). */
-typedef enum { SC_GRADE_NAV = 0, SC_GRADE_MEMS = 1, SC_GRADE_COUNT = 2 } sc_grade_t;
+typedef enum {
+    SC_GRADE_NAV = 0,
+    SC_GRADE_MEMS = 1,
+    SC_GRADE_CONSUMER = 2, /* low-cost 16-bit MEMS: tens of mg, a few %, a few deg/s */
+    SC_GRADE_COUNT = 3
+} sc_grade_t;
 
 /* One filter state: its parameter name, units and nominal a priori sigma.
  * Inside the filter every state is kept in a scaled engineering unit (mrad,

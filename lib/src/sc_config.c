@@ -31,13 +31,17 @@ SC_COLD sc_status_t sc_config_default(sc_config_t *cfg, sc_grade_t grade)
     }
     /* Levelling leaves a tilt of about bias / g: a priori well above it. */
     cfg->sigma0[SC_X_ATT + 0] = cfg->sigma0[SC_X_ATT + 1] =
-        grade == SC_GRADE_NAV ? SC_TILT_SIGMA0_NAV_MRAD : SC_TILT_SIGMA0_MEMS_MRAD;
+        grade == SC_GRADE_NAV    ? SC_TILT_SIGMA0_NAV_MRAD
+        : grade == SC_GRADE_MEMS ? SC_TILT_SIGMA0_MEMS_MRAD
+                                 : SC_TILT_SIGMA0_CONSUMER_MRAD;
     cfg->sigma0[SC_X_ATT + 2] = SC_AZIMUTH_SIGMA0_MRAD;
     cfg->gyro_arw = nz.gyro_arw;
     cfg->acc_vrw = nz.acc_vrw;
     cfg->gate_chi2 = SC_R(25.0);
-    cfg->gyrocompass = grade == SC_GRADE_NAV;
-    cfg->align_s = 10;
+    cfg->gyrocompass = grade == SC_GRADE_NAV ? 1 : 0;
+    cfg->motion = SC_MOTION_TABLE;
+    /* a hand-held session's poses last a few seconds */
+    cfg->align_s = grade == SC_GRADE_CONSUMER ? 5 : 10;
     cfg->max_bridge = 5;
     cfg->max_rate = SC_R(20.0);
     cfg->max_accel = SC_R(200.0);
@@ -120,6 +124,7 @@ SC_COLD sc_status_t sc_config_check(const sc_config_t *cfg)
         || !in_range(cfg->dtheta_lsb_lo, 0u, -cfg->dtheta_lsb, cfg->dtheta_lsb)
         || !int_in(cfg->filter_period_us, SC_FILTER_PERIOD_MIN_US, SC_FILTER_PERIOD_MAX_US)
         || (cfg->groups & ~SC_GROUP_ALL) != 0u || !int_in(cfg->gyrocompass, 0, 1)
+        || !int_in(cfg->motion, SC_MOTION_TABLE, SC_MOTION_HAND)
         || !int_in(cfg->align_s, 1, 3600) || !int_in(cfg->max_bridge, 0, SC_MAX_BRIDGE)) {
         return SC_E_ARG;
     }

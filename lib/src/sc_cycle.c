@@ -221,7 +221,8 @@ SC_SMALL static sc_status_t propagate(sc_instance_t *c)
 
 /* How many of the three components to use: 0 without temperatures (the
  * temperature terms cannot be modelled: the interval only propagates,
- * counted at the latch as no_temperature), 2 while the magnitude is
+ * counted at the latch as no_temperature) or while a hand moves the unit
+ * (counted there as moving), 2 while the magnitude is
  * deferred, else 3 (with rows.r3_mg2 set by sc_model_magnitude). */
 SC_SMALL static int components(sc_instance_t *c)
 {
@@ -234,7 +235,7 @@ SC_SMALL static int components(sc_instance_t *c)
             c->cnt.meas_deferred++;
         }
     }
-    return c->temps_missing_latched ? 0 : n;
+    return c->temps_missing_latched || c->moving_latched != 0u ? 0 : n;
 }
 
 /* The innovation statistics of the health checks. */

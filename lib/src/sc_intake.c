@@ -283,7 +283,7 @@ SC_COLD sc_status_t sc_rest_push(sc_rest_t *a, const int32_t dtheta[3], const in
         fn = sc_vec3_norm(f);
         still = sc_vec3_norm(w) < a->cfg.rate_thr
                 && sc_fabs(fn - a->cfg.gravity) < a->cfg.g_tol
-                && (!a->has_prev || a->run_blocks == 0 || sc_vec3_norm(d) < a->cfg.jitter_thr);
+                && (a->run_blocks == 0 || sc_vec3_norm(d) < a->cfg.jitter_thr);
         if (still) {
             for (i = 0; i < 3; i++) {
                 a->run_dth[i] += a->blk_dth[i];
@@ -302,7 +302,6 @@ SC_COLD sc_status_t sc_rest_push(sc_rest_t *a, const int32_t dtheta[3], const in
                 a->ref_f[i] = f[i];
             }
         }
-        a->has_prev = 1;
         (void)memset(a->blk_dth, 0, sizeof a->blk_dth);
         (void)memset(a->blk_dv, 0, sizeof a->blk_dv);
         a->blk_n = 0;

@@ -219,6 +219,10 @@ sc_status_t sc_interval_integrate(sc_instance_t *c, const int32_t dth[3], const 
     }
     sc_model_acc_sample(&c->acc, P, c->sd.dtheta_prev, v_m, dt);
     c->duration_s += dt;
+    if (c->cfg.motion == SC_MOTION_HAND) {
+        int ready;
+        (void)sc_rest_push(&c->rest, dth, dv, &ready); /* SC_E_ARG only: args valid */
+    }
     return SC_OK;
 }
 
@@ -250,6 +254,13 @@ SC_SMALL void sc_interval_close(sc_instance_t *c, int64_t t_us)
     c->u_hat_latched[1] = c->u_hat[1];
     c->u_hat_latched[2] = c->u_hat[2];
     c->temps_missing_latched = c->temps_missing;
+    /* moved by a hand: measured only if the detector's current run at rest
+     * (whole blocks) began at least a block before the interval did */
+    c->moving_latched = c->cfg.motion == SC_MOTION_HAND
+                        && c->rest.run_samples < c->acc_latched.n + c->rest.cfg.block_len;
+    if (c->moving_latched != 0u) {
+        c->cnt.moving++;
+    }
     if (c->temps_missing || c->temps_absent) {
         c->cnt.no_temperature++;
     } else if (c->temps_substituted) {

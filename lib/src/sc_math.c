@@ -135,31 +135,28 @@ SC_COLD sc_status_t sc_quat_from_dcm(const sc_real_t C[9], sc_real_t q[4])
             return SC_E_NAN;
         }
     }
-    /* pick the largest of 4 q0^2, 4 qi^2 to divide by (Shepperd) */
-    if (tr >= C[0] && tr >= C[4] && tr >= C[8]) {
-        s = sc_sqrt(SC_R(1.0) + tr) * SC_R(2.0);
-        q[0] = SC_R(0.25) * s;
-        q[1] = (C[7] - C[5]) / s;
-        q[2] = (C[2] - C[6]) / s;
-        q[3] = (C[3] - C[1]) / s;
-    } else if (C[0] >= C[4] && C[0] >= C[8]) {
-        s = sc_sqrt(SC_R(1.0) + C[0] - C[4] - C[8]) * SC_R(2.0);
-        q[0] = (C[7] - C[5]) / s;
-        q[1] = SC_R(0.25) * s;
-        q[2] = (C[1] + C[3]) / s;
-        q[3] = (C[2] + C[6]) / s;
-    } else if (C[4] >= C[8]) {
-        s = sc_sqrt(SC_R(1.0) + C[4] - C[0] - C[8]) * SC_R(2.0);
-        q[0] = (C[2] - C[6]) / s;
-        q[1] = (C[1] + C[3]) / s;
-        q[2] = SC_R(0.25) * s;
-        q[3] = (C[5] + C[7]) / s;
-    } else {
-        s = sc_sqrt(SC_R(1.0) + C[8] - C[0] - C[4]) * SC_R(2.0);
-        q[0] = (C[3] - C[1]) / s;
-        q[1] = (C[2] + C[6]) / s;
-        q[2] = (C[5] + C[7]) / s;
-        q[3] = SC_R(0.25) * s;
+    /* Shepperd: t[k] = 4 q_k^2; divide by the largest. P holds 4 q_i q_j
+     * (symmetric, diagonal unused), so q_j = P[k][j] / s with s = 4 |q_k|. */
+    {
+        sc_real_t t[4], P[16];
+        int k = 0;
+        t[0] = SC_R(1.0) + tr;
+        t[1] = SC_R(1.0) + C[0] - C[4] - C[8];
+        t[2] = SC_R(1.0) + C[4] - C[0] - C[8];
+        t[3] = SC_R(1.0) + C[8] - C[0] - C[4];
+        if (!(tr >= C[0] && tr >= C[4] && tr >= C[8])) {
+            k = C[0] >= C[4] && C[0] >= C[8] ? 1 : C[4] >= C[8] ? 2 : 3;
+        }
+        P[1] = P[4] = C[7] - C[5];
+        P[2] = P[8] = C[2] - C[6];
+        P[3] = P[12] = C[3] - C[1];
+        P[6] = P[9] = C[1] + C[3];
+        P[7] = P[13] = C[2] + C[6];
+        P[11] = P[14] = C[5] + C[7];
+        s = sc_sqrt(t[k]) * SC_R(2.0);
+        for (i = 0; i < 4; i++) {
+            q[i] = i == k ? SC_R(0.25) * s : P[4 * k + i] / s;
+        }
     }
     if (q[0] < SC_R(0.0)) {
         for (i = 0; i < 4; i++) {

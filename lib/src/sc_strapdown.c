@@ -91,31 +91,6 @@ static inline void v3_lin2(sc_real_t ka, const sc_real_t a[3], sc_real_t kb, con
     o[2] = ka * a[2] + kb * b[2];
 }
 
-/* sc_quat_to_dcm, inlined for the per-sample path */
-static inline void quat_to_dcm(const sc_real_t q[4], sc_real_t C[9])
-{
-    const sc_real_t w = q[0], x = q[1], y = q[2], z = q[3];
-    const sc_real_t ww = w * w, xx = x * x, yy = y * y, zz = z * z;
-    const sc_real_t xy = x * y, xz = x * z, yz = y * z, wx = w * x, wy = w * y, wz = w * z;
-    C[0] = ww + xx - yy - zz;
-    C[1] = SC_R(2.0) * (xy - wz);
-    C[2] = SC_R(2.0) * (xz + wy);
-    C[3] = SC_R(2.0) * (xy + wz);
-    C[4] = ww - xx + yy - zz;
-    C[5] = SC_R(2.0) * (yz - wx);
-    C[6] = SC_R(2.0) * (xz - wy);
-    C[7] = SC_R(2.0) * (yz + wx);
-    C[8] = ww - xx - yy + zz;
-}
-
-static inline void quat_mul(const sc_real_t p[4], const sc_real_t q[4], sc_real_t o[4])
-{
-    o[0] = p[0] * q[0] - p[1] * q[1] - p[2] * q[2] - p[3] * q[3];
-    o[1] = p[0] * q[1] + p[1] * q[0] + p[2] * q[3] - p[3] * q[2];
-    o[2] = p[0] * q[2] - p[1] * q[3] + p[2] * q[0] + p[3] * q[1];
-    o[3] = p[0] * q[3] + p[1] * q[2] - p[2] * q[1] + p[3] * q[0];
-}
-
 /* q *= 1/|q| to first order (|q| within ~1e-5 of 1): 11 operations. */
 static inline void quat_renorm1(sc_real_t q[4])
 {
@@ -467,7 +442,7 @@ sc_status_t sc_strapdown_step(sc_strapdown_t *sd,
      * last fold to the mid time, u = (0, u_n, u_u), (u tau)^2 < 1e-9
      * neglected; t_us - t_fold <= FOLD_SAMPLES * MAX_DT_US fits int32. */
     quat_of_rotvec(r, qr);
-    quat_mul(sd->q_start, qr, qm);
+    sc_quat_mul(sd->q_start, qr, qm);
     tau = ((sc_real_t)(int32_t)(sd->t_us - sd->t_fold_us) + SC_R(0.5) * (sc_real_t)dt_us)
           * SC_R(1e-6);
     ea = SC_R(-0.5) * tau * sd->earth_rate_n;
@@ -477,7 +452,7 @@ sc_status_t sc_strapdown_step(sc_strapdown_t *sd,
     qr[2] = qm[2] + (ea * qm[0] + eb * qm[1]);
     qr[3] = qm[3] + (eb * qm[0] - ea * qm[1]);
     quat_renorm1(qr);
-    quat_to_dcm(qr, C);
+    sc_quat_to_dcm(qr, C);
 
     /* Velocity increment referred to the mid-time attitude. With s the time
      * from the mid time, rate w0 + w1 s and force f0 + f1 s (slopes from the

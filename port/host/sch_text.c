@@ -9,6 +9,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 #include "sch_text.h"
+#include "sc_calib.h"
 
 int sch_text_number(const char *s, double *out)
 {
@@ -41,12 +42,34 @@ int sch_text_grade(const char *s, sc_grade_t *g)
         *g = SC_GRADE_MEMS;
         return 0;
     }
+    if (strcmp(s, "consumer") == 0) {
+        *g = SC_GRADE_CONSUMER;
+        return 0;
+    }
     return -1;
+}
+
+int sch_text_motion(const char *s, int16_t *m)
+{
+    if (strcmp(s, "table") == 0) {
+        *m = SC_MOTION_TABLE;
+        return 0;
+    }
+    if (strcmp(s, "hand") == 0) {
+        *m = SC_MOTION_HAND;
+        return 0;
+    }
+    return -1;
+}
+
+const char *sch_text_motion_name(int m)
+{
+    return m == SC_MOTION_HAND ? "hand" : "table";
 }
 
 const char *sch_text_grade_name(sc_grade_t g)
 {
-    return g == SC_GRADE_MEMS ? "mems" : "nav";
+    return g == SC_GRADE_MEMS ? "mems" : g == SC_GRADE_CONSUMER ? "consumer" : "nav";
 }
 
 int sch_text_words(char *s, char **w, int max)

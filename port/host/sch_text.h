@@ -21,7 +21,11 @@ int sch_text_real(const char *s, double *out);
 /* The whole of s as a decimal integer in [lo, hi]. */
 int sch_text_long(const char *s, long lo, long hi, long *out);
 
-/* "nav" or "mems". */
+/* "table" or "hand" (SC_MOTION_*): 0, or -1 for anything else. */
+int sch_text_motion(const char *s, int16_t *m);
+const char *sch_text_motion_name(int m);
+
+/* "nav", "mems" or "consumer". */
 int sch_text_grade(const char *s, sc_grade_t *g);
 const char *sch_text_grade_name(sc_grade_t g);
 

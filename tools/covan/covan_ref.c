@@ -264,6 +264,13 @@ int covan_ref_run(const covan_opts_t *o, const covan_ref_opts_t *ro, covan_ref_o
         free(ring);
         return -1;
     }
+    /* the dense reference has the nav and mems grades' tables only */
+    if (o->grade != SC_GRADE_NAV && o->grade != SC_GRADE_MEMS) {
+        free(scfg);
+        free(sim);
+        free(ring);
+        return -1;
+    }
     grade = o->grade == SC_GRADE_MEMS ? 1 : 0;
     L.ne = ro->earth_states ? 2 : 0;
     L.iE = 3;

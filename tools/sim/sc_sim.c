@@ -90,7 +90,7 @@ double sc_sim_param_sigma(int i, sc_grade_t grade)
     if (i < SC_SIM_P_GYRO_GSENS) {
         return 0.5; /* lever arm, m */
     }
-    return (grade == SC_GRADE_NAV ? 1.0 : 10.0) * SC_SIM_DEGH / SC_SIM_G0;
+    return (grade == SC_GRADE_NAV ? 1.0 : grade == SC_GRADE_MEMS ? 10.0 : 100.0) * SC_SIM_DEGH / SC_SIM_G0;
 }
 
 void sc_sim_sensor_model(const double p[SC_SIM_NP], const double f[3], const double w[3],
