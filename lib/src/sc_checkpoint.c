@@ -63,7 +63,6 @@ SC_COLD static int checkpoint_sane(const sc_instance_t *p)
 {
     const uint8_t *b = (const uint8_t *)(const void *)p;
     sc_real_t v;
-    int32_t i32;
     int n, i;
     if (!derived_sane(b)) {
         return 0;
@@ -72,9 +71,15 @@ SC_COLD static int checkpoint_sane(const sc_instance_t *p)
     if (n != SC_N_STATES) {
         return 0;
     }
-    (void)memcpy(&i32, b + offsetof(sc_instance_t, pending), sizeof i32);
-    if (i32 != 0 && i32 != 1) {
-        return 0;
+    {
+        int16_t pend;
+        uint8_t flags[2];
+        (void)memcpy(&pend, b + offsetof(sc_instance_t, pending), sizeof pend);
+        (void)memcpy(&flags[0], b + offsetof(sc_instance_t, att_applied), 1);
+        (void)memcpy(&flags[1], b + offsetof(sc_instance_t, moving_latched), 1);
+        if ((pend != 0 && pend != 1) || flags[0] > 1u || flags[1] > 1u) {
+            return 0;
+        }
     }
     {
         sc_phase_t ph;

@@ -249,6 +249,6 @@ void sch_opts_copy(sch_opt_t *t, size_t cap, const sch_opt_t *rows, size_t size)
 
 int sch_opts_grade(const char *v, void *dst, char *why, size_t n)
 {
-    snprintf(why, n, "nav or mems, not '%s'", v);
+    snprintf(why, n, "nav, mems or consumer, not '%s'", v);
     return sch_text_grade(v, (sc_grade_t *)dst);
 }

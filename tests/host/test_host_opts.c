@@ -103,7 +103,7 @@ static void test_refusals_say_why(void **state)
         {"--s abcde", "--s: 1 to 4 characters, not 5"},
         {"--pick c", "--pick: one of a|b, not 'c'"},
         {"--even abc", "--even: an even number of characters, not 'abc'"},
-        {"--grade x", "--grade: nav or mems, not 'x'"},
+        {"--grade x", "--grade: nav, mems or consumer, not 'x'"},
         {"--n", "--n: needs a value: N"},
         {"--bogus 1", "--bogus: unknown option"},
     };

@@ -684,6 +684,99 @@ static void test_H09_slow_rotation_is_not_rest(void **state)
     assert_int_equal(sc_inspect(&A.c)->phase, SC_PHASE_WAIT_STATIC);
 }
 
+/* The consumer grade's own defaults: the 4 deg/s bias and 10 % scale error
+ * of H08 align with them, in its 5 s alignment time. */
+static void test_H10_consumer_grade_aligns_a_large_bias(void **state)
+{
+    sc_config_t cfg;
+    sc_grade_noise_t nz;
+    int k;
+    (void)state;
+    api_start();
+    assert_int_equal(sc_config_default(&cfg, SC_GRADE_CONSUMER), SC_OK);
+    assert_int_equal(sc_config_check(&cfg), SC_OK);
+    assert_int_equal(sc_grade_noise(SC_GRADE_CONSUMER, &nz), SC_OK);
+    assert_true(cfg.sigma0[SC_X_GYRO_BIAS] > (sc_real_t)3600.0); /* above 1 deg/s */
+    assert_true(cfg.sigma0[SC_X_ACC_BIAS] >= (sc_real_t)20.0);    /* tens of mg */
+    assert_true(cfg.sigma0[SC_X_ACC_GAMMA] >= (sc_real_t)10000.0 && cfg.sigma0[SC_X_GYRO_THETA] >= (sc_real_t)10000.0);
+    assert_int_equal(cfg.align_s, 5);
+    assert_int_equal(cfg.motion, SC_MOTION_TABLE);
+    assert_int_equal(cfg.gyrocompass, 0);
+    assert_int_equal(sc_init(&A.c, &cfg), SC_OK);
+    A.th[0] = 6981;                      /* 4 deg/s */
+    A.dv[2] = (int32_t)(98155 * 1.10);   /* 10 % scale error */
+    for (k = 0; k < 700; k++) {          /* 7 s */
+        A.t += 10000;
+        A.seq++;
+        assert_int_equal(api_push(A.t, A.seq, A.th, A.dv, 0u), SC_OK);
+    }
+    assert_int_equal(sc_inspect(&A.c)->phase, SC_PHASE_RUNNING);
+    cfg.motion = 2;
+    assert_int_equal(sc_config_check(&cfg), SC_E_ARG);
+}
+
+/* SC_MOTION_HAND: 15 s at rest, a 90 deg turn about x in 5 s, 15 s at rest.
+ * The turn's intervals only propagate (counted as moving) and measurements
+ * resume at rest; with SC_MOTION_TABLE the same samples are measured
+ * throughout. */
+static uint32_t hand_run(int16_t motion, uint32_t *used_turn_start, uint32_t *used_turn_end)
+{
+    sc_config_t cfg;
+    const double w = 18.0 * 3.14159265358979 / 180.0, g = 9.8155, dt = 0.01;
+    double carry[2] = {0.0, 0.0}, a = 0.0;
+    int k, j;
+    api_start();
+    assert_int_equal(sc_config_default(&cfg, SC_GRADE_MEMS), SC_OK);
+    cfg.motion = motion;
+    assert_int_equal(sc_init(&A.c, &cfg), SC_OK);
+    for (k = 0; k < 3500; k++) {
+        const int turning = k >= 1500 && k < 2000;
+        const double am = turning ? a + 0.5 * w * dt : a;
+        const double f[2] = {g * sin(am), g * cos(am)};
+        int32_t th[3] = {turning ? (int32_t)(w * dt / 1e-7 + 0.5) : 0, 4, 6};
+        int32_t dv[3] = {0, 0, 0};
+        for (j = 0; j < 2; j++) {
+            const double v = f[j] * dt / 1e-6 + carry[j];
+            dv[1 + j] = (int32_t)floor(v + 0.5);
+            carry[j] = v - dv[1 + j];
+        }
+        if (turning) {
+            a += th[0] * 1e-7;
+        }
+        if (k == 1530) {
+            *used_turn_start = api_cnt()->meas_used;
+        }
+        if (k == 2000) {
+            *used_turn_end = api_cnt()->meas_used;
+        }
+        A.t += 10000;
+        A.seq++;
+        assert_int_equal(api_push(A.t, A.seq, th, dv, 0u), SC_OK);
+    }
+    assert_int_equal(sc_inspect(&A.c)->phase, SC_PHASE_RUNNING);
+    return api_cnt()->moving;
+}
+
+static void test_H11_hand_motion_is_measured_at_rest_only(void **state)
+{
+    uint32_t s0, s1, moving;
+    sc_result_t r;
+    (void)state;
+    moving = hand_run(SC_MOTION_HAND, &s0, &s1);
+    assert_int_equal(sc_get_result(&A.c, &r), SC_OK);
+    printf("    hand: moving %u of %u cycles, used %u (%u at the turn, %u after it), health %s\n",
+           moving, r.counters.cycles, r.counters.meas_used, s0, s1, sc_health_str(r.health));
+    assert_true(moving >= 50u && moving <= 54u); /* the 5 s turn, and a block after it */
+    assert_int_equal(s1, s0);                    /* nothing measured while turning */
+    assert_true(r.counters.meas_used > s1 + 2u * 100u); /* measured again at rest */
+    assert_int_equal(r.health, SC_HEALTH_OK);
+    assert_healthy(&A.c);
+    moving = hand_run(SC_MOTION_TABLE, &s0, &s1);
+    printf("    table: moving %u, used %u at the turn, %u after it\n", moving, s0, s1);
+    assert_int_equal(moving, 0u);
+    assert_true(s1 >= s0 + 2u * 45u); /* the table's turn is measured */
+}
+
 /* ------------------------------------- rows S: the simulator, a short plan */
 
 static run_sim_out_t g_out;
@@ -1012,6 +1105,8 @@ int main(void)
         cmocka_unit_test(test_H07_constant_temperature_never_stops_the_measurements),
         cmocka_unit_test(test_H08_large_turn_on_bias_and_scale_error_still_align),
         cmocka_unit_test(test_H09_slow_rotation_is_not_rest),
+        cmocka_unit_test(test_H10_consumer_grade_aligns_a_large_bias),
+        cmocka_unit_test(test_H11_hand_motion_is_measured_at_rest_only),
         cmocka_unit_test(test_S01_clean_short_plan_reference),
         cmocka_unit_test(test_S02_random_loss_is_bridged_and_consistent),
         cmocka_unit_test(test_S03_loss_bursts_realign_and_stay_consistent),

@@ -76,7 +76,7 @@ static void table(gen_opts_t *o, sch_opt_t t[GEN_N_OPTS])
          "write an LCM log file (lcm-logger format), deterministic")},
         {SCH_OPT("--speed", SCH_OPT_REAL, 0, GEN_SPEED_MAX, &o->speed, "X",
          "live: X times real time (default 60; 0: as fast as possible)")},
-        {SCH_OPT("--grade", SCH_OPT_CALL, 0, 0, &o->grade, "nav|mems",
+        {SCH_OPT("--grade", SCH_OPT_CALL, 0, 0, &o->grade, "nav|mems|consumer",
          "truth drawn from this grade's a priori sigmas (default nav)"), .fn = sch_opts_grade},
         {SCH_OPT("--seed", SCH_OPT_I64, 0, 9.2e18, &o->seed, "N", "random seed (default 1)")},
         {SCH_OPT("--units", SCH_OPT_INT, 1, SC_SIM_MAX_UNITS, &o->units, "N",

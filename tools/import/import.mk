@@ -4,14 +4,16 @@
 # after host_sim/host.mk (whose variables it uses). See docs/HOST.md.
 #
 #   make host        also builds sc_import
-#   make demo-real   the Ferraris recording -> sc_import -> host_sim --grade mems -> report
+#   make demo-real   the Ferraris recording -> sc_import -> host_sim --grade consumer
+#                    --motion hand -> report, and the table beside imucal's calibration
+#   make ferraris-page  the same, and writes that table to docs/FERRARIS.md
 
 IMP_OBJ := $(patsubst tools/import/%.c,$(HOST_B)/imp/%.o,$(wildcard tools/import/*.c))
 IMP_LIB_OBJ := $(filter-out $(HOST_B)/imp/imp_main.o,$(IMP_OBJ))
 SC_IMPORT := $(HOST_B)/sc_import
 IMP_FIXTURE := tests/fixtures/imucal-ferraris
 
-.PHONY: demo-real
+.PHONY: demo-real ferraris-page
 
 host: $(SC_IMPORT)
 
@@ -42,3 +44,7 @@ DEMO_REAL_OUT := $(BUILD)/demo-real
 demo-real: prereqs
 	@$(MAKE) --no-print-directory host
 	@bash tools/import/demo_real.sh $(HOST_B) $(DEMO_REAL_OUT) $(IMP_FIXTURE)
+
+ferraris-page: prereqs
+	@$(MAKE) --no-print-directory host
+	@FERRARIS_PAGE=docs/FERRARIS.md bash tools/import/demo_real.sh $(HOST_B) $(DEMO_REAL_OUT) $(IMP_FIXTURE)
