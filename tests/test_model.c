@@ -270,7 +270,7 @@ static void setup_experiment(void)
     q0 = qrot(r0);
     /* a unit with errors of a few a priori sigmas (nav), warm, heating */
     for (i = 0; i < NS; i++) {
-        p_true[i] = i < SC_N_NAV ? 0.0 : (double)sc_state_info(i)->sigma0[SC_GRADE_NAV] * sin(1.7 * i + 0.3) * 2.0;
+        p_true[i] = i < SC_N_NAV ? 0.0 : (double)sc_state_sigma0(i, SC_GRADE_NAV) * sin(1.7 * i + 0.3) * 2.0;
 #if SC_WITH_LEVER
         /* at the centre: the lever effect's dependence on the gyro errors
          * (neglected by the model, 2 |w| |r| per unit rate error) stays out;
@@ -316,7 +316,7 @@ static void test_F_and_H_match_finite_differences(void **state)
     run(p_true, u_true, zero3, &ref);
     for (k = 0; k < NS; k++) {
         double p_hat[NS], uh[3] = {u_true[0], u_true[1], u_true[2]}, x0[3] = {0, 0, 0};
-        const double eps = (double)sc_state_info(k)->sigma0[SC_GRADE_NAV] * (k < 3 ? 0.2 : 0.5);
+        const double eps = (double)sc_state_sigma0(k, SC_GRADE_NAV) * (k < 3 ? 0.2 : 0.5);
         double nb, nh, tol_b, tol_h;
         memcpy(p_hat, p_true, sizeof p_hat);
         if (k < 3) {

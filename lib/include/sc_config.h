@@ -106,6 +106,13 @@
 #ifndef SC_REST_SIGMAS
 #define SC_REST_SIGMAS SC_R(4.0)
 #endif
+/* SC_MOTION_HAND: attitude noise of an interval the unit was moved in, per
+ * radian turned (1 sigma, each axis): what a hand's fast turns leave
+ * unmodelled (rate point samples integrated as increments, gyro scale
+ * nonlinearity). docs/MODEL-NOTES.md "Hand motion". */
+#ifndef SC_MOTION_ATT_NOISE
+#define SC_MOTION_ATT_NOISE SC_R(1e-3)
+#endif
 #ifndef SC_REST_JITTER
 #define SC_REST_JITTER SC_R(0.01)
 #endif

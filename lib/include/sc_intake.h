@@ -105,6 +105,11 @@ typedef struct {
     sc_real_t ref_f[3];              /* mean specific force of the run's first block */
 } sc_rest_t;
 
+/* Whether the unit has been at rest for its last n samples and a block
+ * before them: the current run (whole blocks) covers n + block_len samples
+ * and the samples since its last whole block pass the same test. */
+bool sc_rest_still_since(const sc_rest_t *a, int32_t n);
+
 /* The detector's thresholds for a configuration (docs/MODEL.md "Rest"). */
 void sc_rest_cfg_from(const sc_config_t *cfg, sc_rest_cfg_t *rc);
 

@@ -204,10 +204,6 @@ sc_status_t sc_thermal_tune_for_lag(sc_thermal_config_t *cfg, sc_real_t lag_s,
 sc_status_t sc_thermal_expected(const sc_thermal_config_t *cfg, int32_t period_us,
                                 sc_thermal_expect_t *out);
 
-/* SC_OK if cfg is a configuration sc_thermal_init accepts (finite, in
- * range, plausible counts inside the int16 range), else SC_E_ARG. */
-sc_status_t sc_thermal_config_check(const sc_thermal_config_t *cfg);
-
 /* Initialises th (all channels without estimate, stats zero). cfg NULL means
  * the defaults. SC_E_ARG for NULL th or a configuration out of range
  * (lsb_c <= 0, noise_c < 0, rate_psd <= 0, rate_sigma_valid_c_s <= 0,

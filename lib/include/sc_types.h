@@ -50,7 +50,7 @@ typedef enum {
     SC_GRADE_COUNT = 3
 } sc_grade_t;
 
-/* One filter state: its parameter name, units and nominal a priori sigma.
+/* One filter state: its parameter name and units.
  * Inside the filter every state is kept in a scaled engineering unit (mrad,
  * mg, ppm, deg/h, ...) so that the U-D factors of a float32 build span a
  * sensible range; si_per_unit converts to SI. */
@@ -59,11 +59,14 @@ typedef struct {
     const char *si_unit;    /* "m/s^2" */
     const char *eng_unit;   /* unit of the internal state and of reports: "mg" */
     sc_real_t si_per_unit;  /* SI value of one internal unit */
-    sc_real_t sigma0[SC_GRADE_COUNT]; /* a priori sigma, internal units */
 } sc_state_info_t;
 
 /* Description of state i, 0 <= i < SC_N_STATES (NULL otherwise). */
 const sc_state_info_t *sc_state_info(int i);
+
+/* A priori sigma of state i for a grade (docs/MODEL.md "Nominal grades"),
+ * internal units; 0 for an i or grade out of range. */
+sc_real_t sc_state_sigma0(int i, sc_grade_t grade);
 
 /* Index of the state named `name` (e.g. "gyro.bias.z"), or -1. */
 int sc_state_index(const char *name);

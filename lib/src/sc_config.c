@@ -26,7 +26,7 @@ SC_COLD sc_status_t sc_config_default(sc_config_t *cfg, sc_grade_t grade)
     cfg->filter_period_us = 100000;
     cfg->groups = SC_GROUP_ALL;
     for (i = 0; i < SC_N_STATES; i++) {
-        cfg->sigma0[i] = sc_state_info(i)->sigma0[grade];
+        cfg->sigma0[i] = sc_state_sigma0(i, grade);
         cfg->p0[i] = SC_R(0.0);
     }
     /* Levelling leaves a tilt of about bias / g: a priori well above it. */

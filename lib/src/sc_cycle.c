@@ -198,14 +198,26 @@ SC_SMALL static sc_status_t build_rows(sc_instance_t *c)
     return SC_OK;
 }
 
-/* Mean and factors over the interval: x_att <- A x_att + B x_rest. */
+/* Mean and factors over the interval: x_att <- A x_att + B x_rest. An
+ * interval a hand moved the unit in adds attitude noise in proportion to the
+ * angle turned (docs/MODEL-NOTES.md "Hand motion"). */
 SC_SMALL static sc_status_t propagate(sc_instance_t *c)
 {
     const sc_model_rows_t *const o = &c->rows;
     static const sc_real_t Ga[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-    const sc_real_t q[3] = {o->q_att_mrad2, o->q_att_mrad2, o->q_att_mrad2};
+    sc_real_t q[3] = {o->q_att_mrad2, o->q_att_mrad2, o->q_att_mrad2};
     sc_real_t xa[3];
     int i, k;
+    if (c->moving_latched != 0u) {
+        /* the turn in the computed frame, sum C' dtheta (sc_model_acc_t.G1) */
+        const sc_real_t *const g1 = c->acc_latched.G1;
+        const sc_real_t r[3] = {g1[0] + g1[12] + g1[24], g1[1] + g1[13] + g1[25],
+                                g1[2] + g1[14] + g1[26]};
+        const sc_real_t a = sc_vec3_norm(r) * (SC_MOTION_ATT_NOISE / SC_MRAD);
+        for (i = 0; i < 3; i++) {
+            q[i] += a * a;
+        }
+    }
     for (i = 0; i < 3; i++) {
         sc_real_t s = SC_R(0.0);
         for (k = 0; k < NS; k++) {

@@ -256,6 +256,31 @@ void sc_rest_restart(sc_rest_t *a)
     a->cfg = cfg;
 }
 
+/* Whether the block in blk_* (n samples) is at rest: its mean rate and |f|
+ * within the thresholds, and, inside a run, its mean f within jitter_thr of
+ * the run's first block. Leaves the block's mean f in f. */
+SC_COLD static bool block_still(const sc_rest_t *a, int32_t n, sc_real_t f[3])
+{
+    const sc_real_t T = a->cfg.dt_s * (sc_real_t)n;
+    sc_real_t w[3], d[3];
+    int i;
+    for (i = 0; i < 3; i++) {
+        w[i] = (sc_real_t)a->blk_dth[i] * a->cfg.dtheta_lsb / T;
+        f[i] = (sc_real_t)a->blk_dv[i] * a->cfg.dv_lsb / T;
+        d[i] = f[i] - a->ref_f[i];
+    }
+    return sc_vec3_norm(w) < a->cfg.rate_thr
+           && sc_fabs(sc_vec3_norm(f) - a->cfg.gravity) < a->cfg.g_tol
+           && (a->run_blocks == 0 || sc_vec3_norm(d) < a->cfg.jitter_thr);
+}
+
+SC_COLD bool sc_rest_still_since(const sc_rest_t *a, int32_t n)
+{
+    sc_real_t f[3];
+    return a->run_samples >= n + a->cfg.block_len && a->run_blocks > 0
+           && (a->blk_n == 0 || block_still(a, a->blk_n, f));
+}
+
 SC_COLD sc_status_t sc_rest_push(sc_rest_t *a, const int32_t dtheta[3], const int32_t dv[3], int *ready)
 {
     int i;
@@ -272,18 +297,8 @@ SC_COLD sc_status_t sc_rest_push(sc_rest_t *a, const int32_t dtheta[3], const in
         return SC_OK;
     }
     {
-        const sc_real_t T = a->cfg.dt_s * (sc_real_t)a->blk_n;
-        sc_real_t w[3], f[3], d[3], fn;
-        bool still;
-        for (i = 0; i < 3; i++) {
-            w[i] = (sc_real_t)a->blk_dth[i] * a->cfg.dtheta_lsb / T;
-            f[i] = (sc_real_t)a->blk_dv[i] * a->cfg.dv_lsb / T;
-            d[i] = f[i] - a->ref_f[i];
-        }
-        fn = sc_vec3_norm(f);
-        still = sc_vec3_norm(w) < a->cfg.rate_thr
-                && sc_fabs(fn - a->cfg.gravity) < a->cfg.g_tol
-                && (a->run_blocks == 0 || sc_vec3_norm(d) < a->cfg.jitter_thr);
+        sc_real_t f[3];
+        const bool still = block_still(a, a->blk_n, f);
         if (still) {
             for (i = 0; i < 3; i++) {
                 a->run_dth[i] += a->blk_dth[i];

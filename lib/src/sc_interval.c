@@ -254,10 +254,10 @@ SC_SMALL void sc_interval_close(sc_instance_t *c, int64_t t_us)
     c->u_hat_latched[1] = c->u_hat[1];
     c->u_hat_latched[2] = c->u_hat[2];
     c->temps_missing_latched = c->temps_missing;
-    /* moved by a hand: measured only if the detector's current run at rest
-     * (whole blocks) began at least a block before the interval did */
+    /* moved by a hand: measured only if the unit was at rest for the whole
+     * interval and a block before it */
     c->moving_latched = c->cfg.motion == SC_MOTION_HAND
-                        && c->rest.run_samples < c->acc_latched.n + c->rest.cfg.block_len;
+                        && !sc_rest_still_since(&c->rest, c->acc_latched.n);
     if (c->moving_latched != 0u) {
         c->cnt.moving++;
     }

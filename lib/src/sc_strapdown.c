@@ -206,7 +206,7 @@ SC_COLD static void ff_quat_of_rotvec(const sc_ff_t phi_in[3], sc_ff_t q[4])
 
 /* E = R(-u dt) for dt_us microseconds: the angle Omega dt in float-float,
  * reduced modulo 2 pi, then float sin/cos (error ~1e-7 rad, any dt). */
-SC_COLD void sc_strapdown_earth_quat(const sc_strapdown_t *sd, int64_t dt_us, sc_real_t E[4])
+SC_COLD SC_NOINLINE void sc_strapdown_earth_quat(const sc_strapdown_t *sd, int64_t dt_us, sc_real_t E[4])
 {
     const sc_ff_t omega = sc_ff_make(omega_us_hi, omega_us_lo);
     const sc_ff_t two_pi = sc_ff_make(two_pi_hi, two_pi_lo);

@@ -65,12 +65,6 @@ SC_COLD sc_status_t sc_thermal_tune_for_lag(sc_thermal_config_t *cfg, sc_real_t 
 }
 
 
-SC_COLD sc_status_t sc_thermal_config_check(const sc_thermal_config_t *cfg)
-{
-    sc_thermal_consts_t k;
-    return sc_thermal_consts(cfg, &k);
-}
-
 SC_COLD sc_status_t sc_thermal_consts(const sc_thermal_config_t *cfg, sc_thermal_consts_t *k)
 {
     sc_real_t vmin, vmax;

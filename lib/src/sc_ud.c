@@ -292,7 +292,7 @@ SC_SMALL sc_status_t sc_ud_bierman_update(sc_ud_t *ud, sc_real_t *x, const sc_re
  * U_ij = <w_i, w_j>_dw / d_j, w_i -= U_ij w_j. u (packed) and d are outputs;
  * v is scratch of length cols. W is destroyed.
  */
-SC_COLD sc_status_t sc_ud_mwgs(sc_real_t *w, int rows, int cols, const sc_real_t *dw,
+SC_COLD SC_NOINLINE sc_status_t sc_ud_mwgs(sc_real_t *w, int rows, int cols, const sc_real_t *dw,
                            sc_real_t *v, sc_real_t *u, sc_real_t *d)
 {
     int i, j, k;
@@ -483,7 +483,7 @@ SC_SMALL sc_status_t sc_ud_time_update_structured(sc_ud_t *ud, int m, const sc_r
  * unconditionally stable. A zero v_j changes nothing in column j (beta = 0,
  * c unchanged) and is skipped. v is destroyed.
  */
-SC_COLD sc_status_t sc_ud_agee_turner(sc_ud_t *ud, sc_real_t c, sc_real_t *v, int jtop)
+SC_COLD SC_NOINLINE sc_status_t sc_ud_agee_turner(sc_ud_t *ud, sc_real_t c, sc_real_t *v, int jtop)
 {
     int i, j;
     for (j = jtop; j >= 0 && c > SC_R(0.0); j--) {

@@ -16,7 +16,7 @@ void covan_target_ratio(covan_target_t *t, sc_grade_t g, double ratio, int tc_on
     int k;
     for (k = 0; k < NP; k++) {
         t->need[k] = (!tc_only || covan_is_temp_coeff(k))
-                         ? (double)sc_state_info(SC_N_NAV + k)->sigma0[g] / ratio
+                         ? (double)sc_state_sigma0(SC_N_NAV + k, g) / ratio
                          : -1.0;
     }
 }

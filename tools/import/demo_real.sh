@@ -35,6 +35,11 @@ cat "$out/peer.md"
     --no-progress --quiet 2>/dev/null || true
 bash "$here/compare_peer.sh" "$out/ferraris_p0.json" "$fix/peer_selfcal.tsv" >"$out/peer_p0.md" || true
 echo "== started from the peer's calibration (p0 = peer): $(tail -1 "$out/peer_p0.md")"
+# each calibration's own consistency on the recording, no filter involved
+bash "$here/rest_consistency.sh" "$fix/example_ferraris_session.csv" 102.4 none=none \
+    imucal="$fix/peer_selfcal.tsv" selfcal="$out/ferraris.json" >"$out/consistency.txt"
+echo "== gyro-predicted vs measured gravity from rest to rest (tools/import/rest_consistency.sh):"
+sed 's/^/   /' "$out/consistency.txt"
 if [ -n "${FERRARIS_PAGE:-}" ]; then
     {
         echo "# The Ferraris recording: selfcal beside imucal"
@@ -58,6 +63,20 @@ if [ -n "${FERRARIS_PAGE:-}" ]; then
         echo "and the data agree with the peer, the estimates stay at it."
         echo
         cat "$out/peer_p0.md"
+        echo
+        echo "## Each calibration's consistency on the recording"
+        echo
+        echo "No filter: \`tools/import/rest_consistency.sh\` finds the rests (0.1 s blocks,"
+        echo "rate below 8.5 deg/s, f steady within 0.1 m/s^2, at least 1.5 s), applies a"
+        echo "calibration to both sensors, integrates the gyro rates from the middle of one"
+        echo "rest to the middle of the next and compares the gravity direction it predicts"
+        echo "with the one the accelerometers measure there. A calibration right for both"
+        echo "sensors leaves only their noise: the densities measured at rest (MODEL.md 13) predict"
+        echo "about 0.03 deg over these 5 to 15 s (the gyro angle random walk)."
+        echo
+        echo '\`\`\`'
+        cat "$out/consistency.txt"
+        echo '\`\`\`'
     } >"$FERRARIS_PAGE"
     echo "== wrote $FERRARIS_PAGE"
 fi
