@@ -52,11 +52,11 @@ static const char *const k_bi_keys[] = {
 
 static const char *const k_keys[] = {
     "grade", "sigma0", "p0", "estimate", "gyro_arw", "acc_vrw", "t_ref", "filter_period_us",
-    "gate_chi2", "align_s", "max_bridge", "gyrocompass", "motion",
+    "gate_chi2", "align_s", "max_bridge", "gyrocompass", "motion", "gyro_bias_rw", "acc_bias_rw",
 };
 #define KNOWN_KEYS                                                                            \
     "grade, sigma0, p0, estimate, gyro_arw, acc_vrw, t_ref, filter_period_us, gate_chi2, "    \
-    "align_s, max_bridge, gyrocompass, motion"
+    "align_s, max_bridge, gyrocompass, motion, gyro_bias_rw, acc_bias_rw"
 
 static int in_list(const char *s, const char *const *list, size_t count)
 {
@@ -192,8 +192,9 @@ static int apply(hs_config_t *hc, char **w, int nw, int line, sc_grade_t base, i
     }
     if (in_list(k, k_bi_keys, sizeof k_bi_keys / sizeof k_bi_keys[0])) {
         snprintf(why, WHY,
-                 "'%s': the library's model has no bias instability (no process noise on the "
-                 "biases; sc_config_t has no such setting)",
+                 "'%s': the library models bias instability as a random walk: give "
+                 "gyro_bias_rw (rad/s/sqrt(s)) or acc_bias_rw ((m/s^2)/sqrt(s)); a "
+                 "Gauss-Markov sigma s with time constant tau is about s sqrt(2/tau)",
                  k);
         return -1;
     }
@@ -293,6 +294,18 @@ static int apply(hs_config_t *hc, char **w, int nw, int line, sc_grade_t base, i
     }
     if (strcmp(k, "t_ref") == 0) {
         c->t_ref_c = (sc_real_t)v;
+        return 0;
+    }
+    if (strcmp(k, "gyro_bias_rw") == 0 || strcmp(k, "acc_bias_rw") == 0) {
+        if (!(v >= 0.0)) {
+            snprintf(why, WHY, "%s: a random walk >= 0, not %s", k, w[1]);
+            return -1;
+        }
+        if (k[0] == 'g') {
+            c->gyro_bias_rw = (sc_real_t)v;
+        } else {
+            c->acc_bias_rw = (sc_real_t)v;
+        }
         return 0;
     }
     if (!(v > 0.0) && strcmp(k, "gate_chi2") != 0) {

@@ -316,7 +316,7 @@ static void test_F_and_H_match_finite_differences(void **state)
     run(p_true, u_true, zero3, &ref);
     for (k = 0; k < NS; k++) {
         double p_hat[NS], uh[3] = {u_true[0], u_true[1], u_true[2]}, x0[3] = {0, 0, 0};
-        const double eps = (double)sc_state_sigma0(k, SC_GRADE_NAV) * (k < 3 ? 0.2 : 0.5);
+        const double eps = k < 3 ? 0.2 : (double)sc_state_sigma0(k, SC_GRADE_NAV) * 0.5;
         double nb, nh, tol_b, tol_h;
         memcpy(p_hat, p_true, sizeof p_hat);
         if (k < 3) {

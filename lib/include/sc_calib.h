@@ -95,6 +95,11 @@ typedef struct {
     sc_real_t p0[SC_N_STATES];  /* a priori values (e.g. a previous result), internal */
     sc_real_t gyro_arw;         /* rad/sqrt(s) */
     sc_real_t acc_vrw;          /* (m/s)/sqrt(s) */
+    sc_real_t gyro_bias_rw;     /* bias instability as a random walk of the gyro
+                                   biases, rad/s/sqrt(s) (0: none; consumer
+                                   grade 0.7 deg/h/sqrt(s)); 0 .. 1e-2 */
+    sc_real_t acc_bias_rw;      /* the same for the accelerometer biases,
+                                   (m/s^2)/sqrt(s) (consumer 7 ug/sqrt(s)); 0 .. 1 */
     sc_real_t gate_chi2;        /* innovation gate per component (default 25 = 5 sigma) */
     int16_t gyrocompass;        /* 1: initial azimuth from the Earth rate (nav) */
     int16_t motion;             /* SC_MOTION_TABLE (default) or SC_MOTION_HAND */
@@ -210,9 +215,9 @@ typedef struct {
 #define SC_CALIB_REALS                                                          \
     (SC_UD_NMAX * (SC_UD_NMAX - 1) / 2 + SC_UD_NMAX + SC_UD_MMAX * SC_UD_NMAX   \
      + (SC_UD_MMAX + 2) * (SC_UD_MMAX + SC_UD_RMAX) + SC_UD_MMAX * (SC_UD_MMAX - 1) / 2 \
-     + SC_UD_MMAX + 10 * SC_N_STATES + 477 + 33 * SC_WITH_LEVER + 72 * SC_WITH_GSENS)
+     + SC_UD_MMAX + 10 * SC_N_STATES + 479 + 33 * SC_WITH_LEVER + 72 * SC_WITH_GSENS)
 #define SC_CALIB_BYTES \
-    ((SC_REAL_DOUBLE ? 8 : 4) * SC_CALIB_REALS + 504 + 8 * ((SC_WITH_LEVER) || (SC_WITH_GSENS)))
+    ((SC_REAL_DOUBLE ? 8 : 4) * SC_CALIB_REALS + 496 + 8 * ((SC_WITH_LEVER) || (SC_WITH_GSENS)))
 #define SC_CALIB_WORDS ((SC_CALIB_BYTES + 7) / 8)
 typedef struct sc_calib {
     union {

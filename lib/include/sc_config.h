@@ -59,13 +59,9 @@
  * sensor off by more than a factor of about 4). */
 #define SC_SCALE_DET_MIN SC_R(0.25)
 
-/* Default a priori sigmas of the frame states (sc_config_default), mrad:
- * levelling leaves a tilt of about bias / g, so the tilt's is well above
- * it; the azimuth's is small because the computed frame defines it (the
- * Earth-rate states carry the heading, docs/MODEL.md). */
-#define SC_TILT_SIGMA0_NAV_MRAD SC_R(5.0)
-#define SC_TILT_SIGMA0_MEMS_MRAD SC_R(30.0)
-#define SC_TILT_SIGMA0_CONSUMER_MRAD SC_R(100.0)
+/* Default a priori sigma of the azimuth state (sc_config_default), mrad:
+ * small because the computed frame defines it (the Earth-rate states carry
+ * the heading, docs/MODEL.md); the tilt's is the grade's (sc_state_sigma0). */
 #define SC_AZIMUTH_SIGMA0_MRAD SC_R(0.01)
 
 /* Largest sc_config_t.max_bridge: bridging is done inside one sc_push_imu,

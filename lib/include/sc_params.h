@@ -65,6 +65,8 @@ extern const uint8_t sc_acc_gamma_col[6];
 typedef struct {
     sc_real_t gyro_arw;     /* angle random walk, rad/sqrt(s) */
     sc_real_t acc_vrw;      /* velocity random walk, (m/s)/sqrt(s) */
+    sc_real_t gyro_bias_rw; /* bias random walk, rad/s/sqrt(s) */
+    sc_real_t acc_bias_rw;  /* bias random walk, (m/s^2)/sqrt(s) */
 } sc_grade_noise_t;
 
 sc_status_t sc_grade_noise(sc_grade_t grade, sc_grade_noise_t *out);

@@ -95,7 +95,7 @@ SC_COLD static void gap(sc_instance_t *c, const sc_intake_verdict_t *v)
     }
 }
 
-sc_status_t sc_push_imu(sc_calib_t *cal, int64_t utime_us, int32_t seq,
+SC_SMALL sc_status_t sc_push_imu(sc_calib_t *cal, int64_t utime_us, int32_t seq,
                         const int32_t dtheta_counts[3], const int32_t dv_counts[3],
                         uint32_t status)
 {

@@ -29,14 +29,11 @@ SC_COLD sc_status_t sc_config_default(sc_config_t *cfg, sc_grade_t grade)
         cfg->sigma0[i] = sc_state_sigma0(i, grade);
         cfg->p0[i] = SC_R(0.0);
     }
-    /* Levelling leaves a tilt of about bias / g: a priori well above it. */
-    cfg->sigma0[SC_X_ATT + 0] = cfg->sigma0[SC_X_ATT + 1] =
-        grade == SC_GRADE_NAV    ? SC_TILT_SIGMA0_NAV_MRAD
-        : grade == SC_GRADE_MEMS ? SC_TILT_SIGMA0_MEMS_MRAD
-                                 : SC_TILT_SIGMA0_CONSUMER_MRAD;
     cfg->sigma0[SC_X_ATT + 2] = SC_AZIMUTH_SIGMA0_MRAD;
     cfg->gyro_arw = nz.gyro_arw;
     cfg->acc_vrw = nz.acc_vrw;
+    cfg->gyro_bias_rw = nz.gyro_bias_rw;
+    cfg->acc_bias_rw = nz.acc_bias_rw;
     cfg->gate_chi2 = SC_R(25.0);
     cfg->gyrocompass = grade == SC_GRADE_NAV ? 1 : 0;
     cfg->motion = SC_MOTION_TABLE;
@@ -69,6 +66,8 @@ static const real_range_t k_ranges[] = {
     RANGE(t_ref_c, 0u, -100.0, 200.0),
     RANGE(gyro_arw, 0u, 0.0, 1.0),
     RANGE(acc_vrw, 0u, 0.0, 10.0),
+    RANGE(gyro_bias_rw, 0u, 0.0, 1e-2),
+    RANGE(acc_bias_rw, 0u, 0.0, 1.0),
     RANGE(gate_chi2, 0u, 0.0, 1e6),
     RANGE(max_rate, OPEN_LO | OPEN_HI, 0.0, 1e4),
     RANGE(max_accel, OPEN_LO | OPEN_HI, 0.0, 1e5),

@@ -198,6 +198,21 @@ SC_SMALL static sc_status_t build_rows(sc_instance_t *c)
     return SC_OK;
 }
 
+/* Bias instability: the biases' random walk over the interval, on each
+ * estimated bias state's variance (exact in U-D form, O(k^2) for state k). */
+SC_COLD static SC_NOINLINE void bias_walk(sc_instance_t *c)
+{
+    int i;
+    for (i = 0; i < 6; i++) {
+        const int k = i < 3 ? SC_X_ACC_BIAS + i : SC_X_GYRO_BIAS + i - 3;
+        const sc_real_t s = i < 3 ? c->cfg.acc_bias_rw / SC_MG : c->cfg.gyro_bias_rw / SC_DEGH;
+        if (s > SC_R(0.0) && sc_estimated(c, k)
+            && sc_ud_add_diag(&c->ud, k, s * s * c->acc_latched.T) != SC_OK) {
+            c->cnt.numeric_errors++;
+        }
+    }
+}
+
 /* Mean and factors over the interval: x_att <- A x_att + B x_rest. An
  * interval a hand moved the unit in adds attitude noise in proportion to the
  * angle turned (docs/MODEL-NOTES.md "Hand motion"). */
@@ -228,7 +243,13 @@ SC_SMALL static sc_status_t propagate(sc_instance_t *c)
     for (i = 0; i < 3; i++) {
         c->x[i] = xa[i];
     }
-    return sc_ud_time_update_structured(&c->ud, 3, o->phi_top, 3, Ga, q, &c->ws);
+    {
+        const sc_status_t st = sc_ud_time_update_structured(&c->ud, 3, o->phi_top, 3, Ga, q, &c->ws);
+        if (st == SC_OK) {
+            bias_walk(c);
+        }
+        return st;
+    }
 }
 
 /* How many of the three components to use: 0 without temperatures (the

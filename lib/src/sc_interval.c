@@ -172,7 +172,7 @@ SC_SMALL static void apply_feedback(sc_instance_t *c)
 }
 
 /* One sample into the running filter: compensation, strapdown, sums. */
-sc_status_t sc_interval_integrate(sc_instance_t *c, const int32_t dth[3], const int32_t dv[3],
+SC_SMALL sc_status_t sc_interval_integrate(sc_instance_t *c, const int32_t dth[3], const int32_t dv[3],
                                   int32_t dt_us)
 {
     const sc_real_t dt = (sc_real_t)dt_us * SC_R(1e-6);

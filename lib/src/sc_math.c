@@ -135,27 +135,22 @@ SC_COLD sc_status_t sc_quat_from_dcm(const sc_real_t C[9], sc_real_t q[4])
             return SC_E_NAN;
         }
     }
-    /* Shepperd: t[k] = 4 q_k^2; divide by the largest. P holds 4 q_i q_j
-     * (symmetric, diagonal unused), so q_j = P[k][j] / s with s = 4 |q_k|. */
+    /* Shepperd: divide by the largest of 4 q_k^2 (k = 0: 1 + tr, else
+     * 1 + C_kk - the other two diagonal terms); the other components from
+     * the off-diagonal terms 4 q_k q_j of pair (k, j): C[ia] -+ C[ib] */
     {
-        sc_real_t t[4], P[16];
+        static const uint8_t ia[6] = {7, 2, 3, 1, 2, 5}, ib[6] = {5, 6, 1, 3, 6, 7};
         int k = 0;
-        t[0] = SC_R(1.0) + tr;
-        t[1] = SC_R(1.0) + C[0] - C[4] - C[8];
-        t[2] = SC_R(1.0) + C[4] - C[0] - C[8];
-        t[3] = SC_R(1.0) + C[8] - C[0] - C[4];
         if (!(tr >= C[0] && tr >= C[4] && tr >= C[8])) {
             k = C[0] >= C[4] && C[0] >= C[8] ? 1 : C[4] >= C[8] ? 2 : 3;
         }
-        P[1] = P[4] = C[7] - C[5];
-        P[2] = P[8] = C[2] - C[6];
-        P[3] = P[12] = C[3] - C[1];
-        P[6] = P[9] = C[1] + C[3];
-        P[7] = P[13] = C[2] + C[6];
-        P[11] = P[14] = C[5] + C[7];
-        s = sc_sqrt(t[k]) * SC_R(2.0);
+        s = k == 0 ? SC_R(1.0) + tr
+                   : SC_R(1.0) + C[4 * (k - 1)] - C[k == 1 ? 4 : 0] - C[k == 3 ? 4 : 8];
+        s = sc_sqrt(s) * SC_R(2.0);
         for (i = 0; i < 4; i++) {
-            q[i] = i == k ? SC_R(0.25) * s : P[4 * k + i] / s;
+            const int a = i < k ? i : k, b = i < k ? k : i, p = a == 0 ? b - 1 : a + b;
+            q[i] = i == k ? SC_R(0.25) * s
+                          : (p < 3 ? C[ia[p]] - C[ib[p]] : C[ia[p]] + C[ib[p]]) / s;
         }
     }
     if (q[0] < SC_R(0.0)) {

@@ -211,7 +211,7 @@ void sc_model_acc_reset(sc_model_acc_t *a, sc_real_t split_s)
     a->split = split_s;
 }
 
-void sc_model_acc_sample(sc_model_acc_t *a, const sc_real_t C[9],
+SC_SMALL void sc_model_acc_sample(sc_model_acc_t *a, const sc_real_t C[9],
                          const sc_real_t dtheta[3], const sc_real_t dv[3], sc_real_t dt_s)
 {
     /* Everything read once into locals: the sums are stores into *a, which

@@ -77,7 +77,9 @@ static const uint8_t k_group_first[] = {
 };
 static const sc_real_t k_group_sigma0[][SC_GRADE_COUNT] = {
     /* nav         mems          consumer */
-    {SC_R(1.0), SC_R(10.0), SC_R(10.0)},        /* att: placeholders, alignment sets them */
+    {SC_R(5.0), SC_R(30.0), SC_R(100.0)},       /* att, mrad: the tilt levelling leaves, about
+                                                   bias / g (sc_config_default sets the
+                                                   azimuth's, SC_AZIMUTH_SIGMA0_MRAD) */
     {SC_R(6.0), SC_R(6.0), SC_R(6.0)},          /* earth: the whole horizontal rate */
     {SC_R(1.0), SC_R(10.0), SC_R(50.0)},        /* acc.bias, mg */
     {SC_R(300.0), SC_R(3000.0), SC_R(30000.0)}, /* acc.gamma, ppm */
@@ -129,27 +131,27 @@ SC_COLD int sc_state_index(const char *name)
     return -1;
 }
 
+/* deg/sqrt(h) -> rad/sqrt(s): pi/180/60; deg/h -> rad/s: SC_DEGH */
+#define DEGRTH SC_R(2.908882086657216e-4)
+
+/* The grades' noise densities and bias random walks, SI (docs/MODEL.md
+ * "Nominal grades"): gyro ARW, accelerometer VRW, gyro and accelerometer
+ * bias random walk (a low-cost part's bias wanders by about 5 deg/h and
+ * 50 ug with a 100 s correlation time: s sqrt(2 / tau) as a random walk). */
+static const sc_real_t k_grade_noise[SC_GRADE_COUNT][4] = {
+    {SC_R(0.005) * DEGRTH, SC_R(20.0) * UG, SC_R(0.0), SC_R(0.0)},
+    {SC_R(0.15) * DEGRTH, SC_R(60.0) * UG, SC_R(0.0), SC_R(0.0)},
+    {SC_R(0.5) * DEGRTH, SC_R(200.0) * UG, SC_R(0.7) * DEGH, SC_R(7.0) * UG},
+};
+
 SC_COLD sc_status_t sc_grade_noise(sc_grade_t grade, sc_grade_noise_t *out)
 {
-    /* deg/sqrt(h) -> rad/sqrt(s): pi/180/60; ug/sqrt(Hz) -> (m/s^2)/sqrt(Hz) */
-    const sc_real_t degrth = SC_R(2.908882086657216e-4);
-    if (out == NULL) {
+    if (out == NULL || (unsigned)grade >= (unsigned)SC_GRADE_COUNT) {
         return SC_E_ARG;
     }
-    switch (grade) {
-    case SC_GRADE_NAV:
-        out->gyro_arw = SC_R(0.005) * degrth;
-        out->acc_vrw = SC_R(20.0) * UG;
-        return SC_OK;
-    case SC_GRADE_MEMS:
-        out->gyro_arw = SC_R(0.15) * degrth;
-        out->acc_vrw = SC_R(60.0) * UG;
-        return SC_OK;
-    case SC_GRADE_CONSUMER:
-        out->gyro_arw = SC_R(0.5) * degrth;
-        out->acc_vrw = SC_R(200.0) * UG;
-        return SC_OK;
-    default:
-        return SC_E_ARG;
-    }
+    out->gyro_arw = k_grade_noise[grade][0];
+    out->acc_vrw = k_grade_noise[grade][1];
+    out->gyro_bias_rw = k_grade_noise[grade][2];
+    out->acc_bias_rw = k_grade_noise[grade][3];
+    return SC_OK;
 }

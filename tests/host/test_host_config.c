@@ -183,8 +183,10 @@ static void test_every_refusal_names_file_and_line(void **state)
         {"temp_lsb 0.004\n", 1, "imu_config_t"},
         {"latitude 0.9\n", 1, "imu_config_t"},
         {"gravity 9.81\n", 1, "imu_config_t"},
-        {"gyro_bi 0.01\n", 1, "no bias instability"},
-        {"acc_bi 0.01\n", 1, "no bias instability"},
+        {"gyro_bi 0.01\n", 1, "give gyro_bias_rw (rad/s/sqrt(s))"},
+        {"gyro_bias_rw -1\n", 1, "gyro_bias_rw: a random walk >= 0, not -1"},
+        {"acc_bias_rw 2\n", 1, "the library refuses the configuration"},
+        {"acc_bi 0.01\n", 1, "a Gauss-Markov sigma s with time constant tau is about s sqrt(2/tau)"},
         {"a b c d e\n", 1, "too many words"},
     };
     char err[1024], prefix[512];
@@ -452,6 +454,36 @@ static void test_tightened_sigma0_end_to_end(void **state)
     ht_free_result(&nominal);
 }
 
+/* Bias instability end to end: sc_gen's Gauss-Markov biases (--gyro-bi 5
+ * deg/h, --acc-bi 0.2 mg, 600 s) on the mems grade; host_sim with the random
+ * walk that matches them over the run (sigma sqrt(2 / 600 s)) is consistent
+ * against the final truth (the biases as they are at the end). */
+static void test_bias_instability_end_to_end(void **state)
+{
+    ht_result_t walk, none;
+    double rms, w, rms0, w0;
+    int n;
+    (void)state;
+    assert_int_equal(ht_sh("%s --log %s --grade mems --seed 4 --gyro-bi 5 --acc-bi 0.2 --quiet", HT_GEN,
+                           ht_path("bi.lcmlog")),
+                     0);
+    write_file(ht_path("bi.cfg"), "grade mems\n"
+                                  "gyro_bias_rw 1.3996e-6   # 5 deg/h sqrt(2 / 600 s)\n"
+                                  "acc_bias_rw 1.1324e-4    # 0.2 mg sqrt(2 / 600 s)\n");
+    calibrate(ht_path("bi.lcmlog"), ht_path("bi.cfg"), ht_path("bi.json"), &walk);
+    write_file(ht_path("bi0.cfg"), "grade mems\n");
+    calibrate(ht_path("bi.lcmlog"), ht_path("bi0.cfg"), ht_path("bi0.json"), &none);
+    w = worst_z(&walk.unit[0], NULL, &rms, &n);
+    w0 = worst_z(&none.unit[0], NULL, &rms0, &n);
+    printf("    wandering biases: with the random walk RMS |error|/sigma %.2f, worst %.2f; "
+           "without %.2f, worst %.2f\n", rms, w, rms0, w0);
+    assert_true(rms >= 0.7 && rms <= 1.3);
+    assert_true(w < 4.0);
+    assert_true(w0 > w);
+    ht_free_result(&walk);
+    ht_free_result(&none);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -461,6 +493,7 @@ int main(void)
         cmocka_unit_test(test_host_sim_command_line),
         cmocka_unit_test(test_fixed_group_end_to_end),
         cmocka_unit_test(test_tightened_sigma0_end_to_end),
+        cmocka_unit_test(test_bias_instability_end_to_end),
     };
     return cmocka_run_group_tests_name("host: host_sim --config (a priori model from a file)",
                                        tests, NULL, NULL);

@@ -1050,6 +1050,62 @@ static void test_S09_static_unit_claims_no_false_confidence(void **state)
 /* Rotation about one instrument axis only (x along the table axis, no
  * re-mount): fewer parameters observable than with three; the rest keep
  * their sigmas, all errors within them. */
+/* Bias instability: biases that wander (Gauss-Markov, 5 deg/h and 0.2 mg,
+ * 600 s) on the short plan, MEMS grade. With the random walk that matches
+ * them over the run (sigma sqrt(2 / tau)) in gyro_bias_rw / acc_bias_rw the
+ * estimates are consistent; without it the bias sigmas claim more than the
+ * errors allow. Pooled over 3 seeds and the 36 parameters. */
+static void bias_runs(int with_walk, double *rms, double *worst, double *rms_bias)
+{
+    sc_sim_config_t s;
+    sc_config_t c;
+    double ss = 0.0, sb = 0.0;
+    int seed, i, n = 0, nb = 0;
+    *worst = 0.0;
+    for (seed = 1; seed <= 3; seed++) {
+        short_plan(&s, &c, (uint64_t)(60 + seed));
+        s.grade = SC_GRADE_MEMS;
+        s.gyro_bi_sigma = 5.0 * 4.84813681109536e-6;
+        s.acc_bi_sigma = 0.2 * 9.80665e-3;
+        s.gyro_bi_tau = s.acc_bi_tau = 600.0;
+        assert_int_equal(sc_config_default(&c, SC_GRADE_MEMS), SC_OK);
+        if (with_walk) {
+            c.gyro_bias_rw = (sc_real_t)(s.gyro_bi_sigma * sqrt(2.0 / s.gyro_bi_tau));
+            c.acc_bias_rw = (sc_real_t)(s.acc_bi_sigma * sqrt(2.0 / s.acc_bi_tau));
+        }
+        assert_int_equal(run_sim(&s, &c, &g_out), 0);
+        assert_int_equal(g_out.res.counters.numeric_errors, 0);
+        for (i = 0; i < SC_N_PARAMS; i++) {
+            const double r = g_out.err[i] / g_out.sigma[i];
+            const int k = SC_N_NAV + i;
+            ss += r * r;
+            n++;
+            if (fabs(r) > *worst) {
+                *worst = fabs(r);
+            }
+            if ((k >= SC_X_ACC_BIAS && k < SC_X_ACC_BIAS + 3) || (k >= SC_X_GYRO_BIAS && k < SC_X_GYRO_BIAS + 3)) {
+                sb += r * r;
+                nb++;
+            }
+        }
+    }
+    *rms = sqrt(ss / n);
+    *rms_bias = sqrt(sb / nb);
+}
+
+static void test_S11_bias_instability_with_its_random_walk_is_consistent(void **state)
+{
+    double rms, worst, rmsb, rms0, worst0, rmsb0;
+    (void)state;
+    bias_runs(1, &rms, &worst, &rmsb);
+    bias_runs(0, &rms0, &worst0, &rmsb0);
+    printf("    wandering biases, with their random walk: RMS |err|/sigma %.2f (biases %.2f), worst %.2f; "
+           "without: %.2f (biases %.2f), worst %.2f\n", rms, rmsb, worst, rms0, rmsb0, worst0);
+    assert_true(rms >= 0.7 && rms <= 1.3);
+    assert_true(worst < 4.0);
+    assert_true(rmsb0 > 1.5 * rmsb); /* the walk is what makes it consistent */
+}
+
 static void test_S10_one_axis_rotation_keeps_unobservable_sigmas(void **state)
 {
     sc_sim_config_t s;
@@ -1117,6 +1173,7 @@ int main(void)
         cmocka_unit_test(test_S08_mains_vibration_stays_consistent),
         cmocka_unit_test(test_S09_static_unit_claims_no_false_confidence),
         cmocka_unit_test(test_S10_one_axis_rotation_keeps_unobservable_sigmas),
+        cmocka_unit_test(test_S11_bias_instability_with_its_random_walk_is_consistent),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -144,7 +144,7 @@ int run_sim(const sc_sim_config_t *scfg, const sc_config_t *ccfg, run_sim_out_t 
     prior_term(cal, &cc, sim->unit[0].p, out);
     for (i = 0; i < SC_N_PARAMS; i++) {
         const int s = run_sim_index(SC_N_NAV + i);
-        out->truth[i] = s >= 0 ? sim->unit[0].p[s] : 0.0;
+        out->truth[i] = s >= 0 ? sc_sim_param_now(sim, 0, s) : 0.0; /* a wandering bias: now */
         if (step_at > 0.0 && SC_N_NAV + i >= SC_X_GYRO_BIAS && SC_N_NAV + i < SC_X_GYRO_BIAS + 3) {
             out->truth[i] += step[SC_N_NAV + i - SC_X_GYRO_BIAS];
         }

@@ -567,6 +567,18 @@ const double *sc_sim_truth_params(const sc_sim_t *s, int unit)
     return s->unit[unit].p;
 }
 
+double sc_sim_param_now(const sc_sim_t *s, int unit, int i)
+{
+    const sc_sim_unit_t *U = &s->unit[unit];
+    double v = U->p[i];
+    if (i >= SC_SIM_P_GYRO_BIAS && i < SC_SIM_P_GYRO_BIAS + 3) {
+        v += U->gm_g[i - SC_SIM_P_GYRO_BIAS];
+    } else if (i >= SC_SIM_P_ACC_BIAS && i < SC_SIM_P_ACC_BIAS + 3) {
+        v += U->gm_a[i - SC_SIM_P_ACC_BIAS];
+    }
+    return v;
+}
+
 int sc_sim_truth_list(const sc_sim_t *s, int unit, const char **names, double *values, int max)
 {
     int i, n = 0;
@@ -587,7 +599,7 @@ int sc_sim_truth_list(const sc_sim_t *s, int unit, const char **names, double *v
             names[n] = k_names[i];
         }
         if (values != NULL) {
-            values[n] = s->unit[unit].p[i];
+            values[n] = sc_sim_param_now(s, unit, i);
         }
         n++;
     }

@@ -618,8 +618,12 @@ sc_status_t sc_sim_table_at(sc_sim_t *s, double t, sc_sim_table_t *tt);
 sc_status_t sc_sim_truth_at(sc_sim_t *s, int unit, double t, sc_sim_truth_t *tr);
 /* Truth vector of a unit (SC_SIM_NP, SI, sim order), NULL if out of range. */
 const double *sc_sim_truth_params(const sc_sim_t *s, int unit);
-/* Truth as (name, value) pairs of the enabled groups, no attitude:
- * 36 (+3 lever) (+9 gsens). Returns the count, or <0 if max is too small. */
+/* Parameter i (sim order, SI) of a unit as it is now: the truth vector plus,
+ * for the biases, the Gauss-Markov wander (gyro_bi_sigma, acc_bi_sigma). */
+double sc_sim_param_now(const sc_sim_t *s, int unit, int i);
+/* Truth now (sc_sim_param_now) as (name, value) pairs of the enabled groups,
+ * no attitude: 36 (+3 lever) (+9 gsens). Returns the count, or <0 if max is
+ * too small. */
 int sc_sim_truth_list(const sc_sim_t *s, int unit, const char **names, double *values,
                       int max);
 /* Lever arm of a unit (instrument axes, m; zero when disabled). */
