@@ -109,6 +109,20 @@
 #ifndef SC_MOTION_ATT_NOISE
 #define SC_MOTION_ATT_NOISE SC_R(1e-3)
 #endif
+/* SC_MOTION_HAND also measures a steady turn, a turntable's: every block's
+ * rate within SC_STEADY_TOL of the previous block's (plus SC_REST_RATE_RAD_S)
+ * and below SC_STEADY_MAX_RAD_S (30 deg/s: the centripetal force of 1 cm off
+ * the axis stays below 0.3 mg) for SC_STEADY_MIN_S before the interval; a
+ * hand does not hold a rate that long. */
+#ifndef SC_STEADY_MAX_RAD_S
+#define SC_STEADY_MAX_RAD_S SC_R(0.5235988)
+#endif
+#ifndef SC_STEADY_TOL
+#define SC_STEADY_TOL SC_R(0.05)
+#endif
+#ifndef SC_STEADY_MIN_S
+#define SC_STEADY_MIN_S SC_R(1.0)
+#endif
 #ifndef SC_REST_JITTER
 #define SC_REST_JITTER SC_R(0.01)
 #endif

@@ -82,17 +82,13 @@ sc_intake_kind_t sc_intake_check(sc_intake_t *in, const sc_config_t *cfg, sc_cou
                             const int32_t dtheta_counts[3], const int32_t dv_counts[3],
                             uint32_t status, sc_intake_verdict_t *v);
 
-/* Rest detection. */
+/* Rest detection. The thresholds (the rest from the configuration). */
 typedef struct {
     int32_t block_len;      /* samples per block, >= 1 */
     int32_t blocks_needed;  /* consecutive blocks at rest before alignment */
     sc_real_t rate_thr;     /* rad/s */
     sc_real_t g_tol;        /* m/s^2 */
     sc_real_t jitter_thr;   /* m/s^2 */
-    sc_real_t gravity;      /* m/s^2 */
-    sc_real_t dtheta_lsb;   /* rad per count */
-    sc_real_t dv_lsb;       /* m/s per count */
-    sc_real_t dt_s;         /* nominal sample period, s */
 } sc_rest_cfg_t;
 
 typedef struct {
@@ -103,12 +99,16 @@ typedef struct {
     int32_t run_blocks;
     int32_t run_samples;
     sc_real_t ref_f[3];              /* mean specific force of the run's first block */
+    sc_real_t w_prev[3];             /* mean rate of the last whole block, rad/s */
+    int32_t steady_samples;          /* current run of steady rotation (whole blocks) */
 } sc_rest_t;
 
-/* Whether the unit has been at rest for its last n samples and a block
- * before them: the current run (whole blocks) covers n + block_len samples
- * and the samples since its last whole block pass the same test. */
-bool sc_rest_still_since(const sc_rest_t *a, int32_t n);
+/* Whether the interval of the last n samples has a measurement whose model
+ * holds with SC_MOTION_HAND: 1 at rest for those samples and a block before
+ * them, 2 turning steadily (a turntable) for them and SC_STEADY_MIN_S
+ * before, else 0; the samples since the last whole block pass the same
+ * test. */
+int sc_rest_measurable(const sc_rest_t *a, const sc_config_t *cfg, int32_t n);
 
 /* The detector's thresholds for a configuration (docs/MODEL.md "Rest"). */
 void sc_rest_cfg_from(const sc_config_t *cfg, sc_rest_cfg_t *rc);
@@ -119,11 +119,14 @@ sc_status_t sc_rest_init(sc_rest_t *a, const sc_rest_cfg_t *cfg);
 /* Restarts the detection (e.g. after a data gap). */
 void sc_rest_restart(sc_rest_t *a);
 
-/* Adds one sample; *ready is set to 1 when the run at rest is long enough. */
-sc_status_t sc_rest_push(sc_rest_t *a, const int32_t dtheta[3], const int32_t dv[3], int *ready);
+/* Adds one sample (cfg: the configuration the thresholds were made from);
+ * *ready is set to 1 when the run at rest is long enough. */
+sc_status_t sc_rest_push(sc_rest_t *a, const sc_config_t *cfg, const int32_t dtheta[3],
+                         const int32_t dv[3], int *ready);
 
 /* Mean raw rate (rad/s) and specific force (m/s^2) of the run at rest.
  * SC_E_STATE if there is none. */
-sc_status_t sc_rest_means(const sc_rest_t *a, sc_real_t w_mean[3], sc_real_t f_mean[3]);
+sc_status_t sc_rest_means(const sc_rest_t *a, const sc_config_t *cfg, sc_real_t w_mean[3],
+                          sc_real_t f_mean[3]);
 
 #endif /* SC_INTAKE_H */

@@ -121,6 +121,10 @@ void sc_model_acc_reset(sc_model_acc_t *a, sc_real_t split_s);
 void sc_model_acc_sample(sc_model_acc_t *a, const sc_real_t C[9],
                          const sc_real_t dtheta[3], const sc_real_t dv[3], sc_real_t dt_s);
 
+/* The angle an interval (finished) turned, rad: |sum C' dtheta|, the
+ * compensated increments in the computed frame (from G1). */
+sc_real_t sc_model_acc_turn(const sc_model_acc_t *a);
+
 /* Ends the interval's sums: halves -> totals and moments. If a half is
  * empty (an interval shorter than the split) the moments take the sums as
  * constant over the interval. SC_E_STATE if empty or already finished. */

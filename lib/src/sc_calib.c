@@ -75,7 +75,7 @@ SC_COLD static void wait_static(sc_instance_t *c, const int32_t dth[3], const in
                                 int64_t utime_us)
 {
     int ready = 0;
-    (void)sc_rest_push(&c->rest, dth, dv, &ready); /* SC_E_ARG only: args valid */
+    (void)sc_rest_push(&c->rest, &c->cfg, dth, dv, &ready); /* SC_E_ARG only: args valid */
     if (ready != 0 && sc_interval_align(c, utime_us) != SC_OK) {
         c->cnt.numeric_errors++;
         sc_rest_restart(&c->rest);

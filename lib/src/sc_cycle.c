@@ -169,12 +169,24 @@ SC_COLD static SC_NOINLINE void use_earth_magnitude(sc_instance_t *c)
 }
 
 /* The interval's rows; the columns of groups held fixed cleared. */
+/* Clears the columns of the groups held fixed in three rows of n. */
+SC_SMALL static void clear_fixed(const sc_instance_t *c, sc_real_t *rows)
+{
+    int i, k;
+    for (k = c->cfg.groups == SC_GROUP_ALL ? NS : SC_N_NAV; k < NS; k++) {
+        if (!sc_estimated(c, k)) {
+            for (i = 0; i < 3; i++) {
+                rows[i * NS + k] = SC_R(0.0);
+            }
+        }
+    }
+}
+
 SC_SMALL static sc_status_t build_rows(sc_instance_t *c)
 {
     sc_model_env_t env;
     sc_model_rows_t *const o = &c->rows;
     sc_status_t st;
-    int i, k;
     env.gravity = c->cfg.gravity;
     env.u_hat[0] = c->u_hat_latched[0];
     env.u_hat[1] = c->u_hat_latched[1];
@@ -187,14 +199,8 @@ SC_SMALL static sc_status_t build_rows(sc_instance_t *c)
     if (st != SC_OK) {
         return st;
     }
-    for (k = c->cfg.groups == SC_GROUP_ALL ? NS : SC_N_NAV; k < NS; k++) {
-        if (!sc_estimated(c, k)) {
-            for (i = 0; i < 3; i++) {
-                o->phi_top[i * NS + k] = SC_R(0.0);
-                o->H[i * NS + k] = SC_R(0.0);
-            }
-        }
-    }
+    clear_fixed(c, o->phi_top);
+    clear_fixed(c, o->H);
     return SC_OK;
 }
 
@@ -224,11 +230,7 @@ SC_SMALL static sc_status_t propagate(sc_instance_t *c)
     sc_real_t xa[3];
     int i, k;
     if (c->moving_latched != 0u) {
-        /* the turn in the computed frame, sum C' dtheta (sc_model_acc_t.G1) */
-        const sc_real_t *const g1 = c->acc_latched.G1;
-        const sc_real_t r[3] = {g1[0] + g1[12] + g1[24], g1[1] + g1[13] + g1[25],
-                                g1[2] + g1[14] + g1[26]};
-        const sc_real_t a = sc_vec3_norm(r) * (SC_MOTION_ATT_NOISE / SC_MRAD);
+        const sc_real_t a = sc_model_acc_turn(&c->acc_latched) * (SC_MOTION_ATT_NOISE / SC_MRAD);
         for (i = 0; i < 3; i++) {
             q[i] += a * a;
         }

@@ -228,10 +228,6 @@ SC_COLD void sc_rest_cfg_from(const sc_config_t *cfg, sc_rest_cfg_t *rc)
         rc->g_tol = SC_REST_G_TOL * cfg->gravity + SC_REST_SIGMAS * (sa + ss * cfg->gravity);
     }
     rc->jitter_thr = SC_REST_JITTER * cfg->gravity;
-    rc->gravity = cfg->gravity;
-    rc->dtheta_lsb = cfg->dtheta_lsb;
-    rc->dv_lsb = cfg->dv_lsb;
-    rc->dt_s = SC_R(1.0) / cfg->sample_rate_hz;
 }
 
 SC_COLD sc_status_t sc_rest_init(sc_rest_t *a, const sc_rest_cfg_t *cfg)
@@ -239,9 +235,7 @@ SC_COLD sc_status_t sc_rest_init(sc_rest_t *a, const sc_rest_cfg_t *cfg)
     if (a == NULL || cfg == NULL) {
         return SC_E_ARG;
     }
-    if (cfg->block_len < 1 || cfg->blocks_needed < 1 || !(cfg->dt_s > SC_R(0.0))
-        || !(cfg->dtheta_lsb > SC_R(0.0)) || !(cfg->dv_lsb > SC_R(0.0))
-        || !(cfg->gravity > SC_R(0.0)) || !(cfg->rate_thr > SC_R(0.0))) {
+    if (cfg->block_len < 1 || cfg->blocks_needed < 1 || !(cfg->rate_thr > SC_R(0.0))) {
         return SC_E_ARG;
     }
     (void)memset(a, 0, sizeof *a);
@@ -256,35 +250,52 @@ void sc_rest_restart(sc_rest_t *a)
     a->cfg = cfg;
 }
 
-/* Whether the block in blk_* (n samples) is at rest: its mean rate and |f|
- * within the thresholds, and, inside a run, its mean f within jitter_thr of
- * the run's first block. Leaves the block's mean f in f. */
-SC_COLD static bool block_still(const sc_rest_t *a, int32_t n, sc_real_t f[3])
+/* The mean rate w and specific force f of the block in blk_* (n samples);
+ * returns whether it is at rest: both within the thresholds and, inside a
+ * run, f within jitter_thr of the run's first block. *steady is set when it
+ * turns steadily instead: a rate above the threshold and below
+ * SC_STEADY_MAX_RAD_S, within SC_STEADY_TOL of the previous block's (and
+ * SC_REST_RATE_RAD_S), |f| within g_tol. */
+SC_COLD static bool block_still(const sc_rest_t *a, const sc_config_t *cfg, int32_t n,
+                                sc_real_t w[3], sc_real_t f[3], bool *steady)
 {
-    const sc_real_t T = a->cfg.dt_s * (sc_real_t)n;
-    sc_real_t w[3], d[3];
+    const sc_real_t T = (sc_real_t)n / cfg->sample_rate_hz;
+    sc_real_t d[3], e[3], wn;
+    bool g_ok;
     int i;
     for (i = 0; i < 3; i++) {
-        w[i] = (sc_real_t)a->blk_dth[i] * a->cfg.dtheta_lsb / T;
-        f[i] = (sc_real_t)a->blk_dv[i] * a->cfg.dv_lsb / T;
+        w[i] = (sc_real_t)a->blk_dth[i] * cfg->dtheta_lsb / T;
+        f[i] = (sc_real_t)a->blk_dv[i] * cfg->dv_lsb / T;
         d[i] = f[i] - a->ref_f[i];
+        e[i] = w[i] - a->w_prev[i];
     }
-    return sc_vec3_norm(w) < a->cfg.rate_thr
-           && sc_fabs(sc_vec3_norm(f) - a->cfg.gravity) < a->cfg.g_tol
-           && (a->run_blocks == 0 || sc_vec3_norm(d) < a->cfg.jitter_thr);
+    wn = sc_vec3_norm(w);
+    g_ok = sc_fabs(sc_vec3_norm(f) - cfg->gravity) < a->cfg.g_tol;
+    *steady = g_ok && !(wn < a->cfg.rate_thr) && wn < SC_STEADY_MAX_RAD_S
+              && sc_vec3_norm(e) < SC_STEADY_TOL * wn + SC_REST_RATE_RAD_S;
+    return wn < a->cfg.rate_thr && g_ok && (a->run_blocks == 0 || sc_vec3_norm(d) < a->cfg.jitter_thr);
 }
 
-SC_COLD bool sc_rest_still_since(const sc_rest_t *a, int32_t n)
+SC_COLD int sc_rest_measurable(const sc_rest_t *a, const sc_config_t *cfg, int32_t n)
 {
-    sc_real_t f[3];
-    return a->run_samples >= n + a->cfg.block_len && a->run_blocks > 0
-           && (a->blk_n == 0 || block_still(a, a->blk_n, f));
+    sc_real_t w[3], f[3];
+    bool steady, still = a->blk_n == 0 || block_still(a, cfg, a->blk_n, w, f, &steady);
+    if (a->blk_n == 0) {
+        steady = true;
+    }
+    if (still && a->run_blocks > 0 && a->run_samples >= n + a->cfg.block_len) {
+        return 1;
+    }
+    return steady && (sc_real_t)a->steady_samples >= (sc_real_t)n + SC_STEADY_MIN_S * cfg->sample_rate_hz
+               ? 2
+               : 0;
 }
 
-SC_COLD sc_status_t sc_rest_push(sc_rest_t *a, const int32_t dtheta[3], const int32_t dv[3], int *ready)
+SC_COLD sc_status_t sc_rest_push(sc_rest_t *a, const sc_config_t *cfg, const int32_t dtheta[3],
+                                 const int32_t dv[3], int *ready)
 {
     int i;
-    if (a == NULL || dtheta == NULL || dv == NULL || ready == NULL) {
+    if (a == NULL || cfg == NULL || dtheta == NULL || dv == NULL || ready == NULL) {
         return SC_E_ARG;
     }
     *ready = 0;
@@ -297,8 +308,9 @@ SC_COLD sc_status_t sc_rest_push(sc_rest_t *a, const int32_t dtheta[3], const in
         return SC_OK;
     }
     {
-        sc_real_t f[3];
-        const bool still = block_still(a, a->blk_n, f);
+        sc_real_t w[3], f[3];
+        bool steady;
+        const bool still = block_still(a, cfg, a->blk_n, w, f, &steady);
         if (still) {
             for (i = 0; i < 3; i++) {
                 a->run_dth[i] += a->blk_dth[i];
@@ -317,6 +329,10 @@ SC_COLD sc_status_t sc_rest_push(sc_rest_t *a, const int32_t dtheta[3], const in
                 a->ref_f[i] = f[i];
             }
         }
+        a->steady_samples = steady ? a->steady_samples + a->blk_n : 0;
+        for (i = 0; i < 3; i++) {
+            a->w_prev[i] = w[i];
+        }
         (void)memset(a->blk_dth, 0, sizeof a->blk_dth);
         (void)memset(a->blk_dv, 0, sizeof a->blk_dv);
         a->blk_n = 0;
@@ -325,20 +341,21 @@ SC_COLD sc_status_t sc_rest_push(sc_rest_t *a, const int32_t dtheta[3], const in
     return SC_OK;
 }
 
-SC_COLD sc_status_t sc_rest_means(const sc_rest_t *a, sc_real_t w_mean[3], sc_real_t f_mean[3])
+SC_COLD sc_status_t sc_rest_means(const sc_rest_t *a, const sc_config_t *cfg, sc_real_t w_mean[3],
+                                  sc_real_t f_mean[3])
 {
     sc_real_t T;
     int i;
-    if (a == NULL || w_mean == NULL || f_mean == NULL) {
+    if (a == NULL || cfg == NULL || w_mean == NULL || f_mean == NULL) {
         return SC_E_ARG;
     }
     if (a->run_samples <= 0) {
         return SC_E_STATE;
     }
-    T = a->cfg.dt_s * (sc_real_t)a->run_samples;
+    T = (sc_real_t)a->run_samples / cfg->sample_rate_hz;
     for (i = 0; i < 3; i++) {
-        w_mean[i] = (sc_real_t)a->run_dth[i] * a->cfg.dtheta_lsb / T;
-        f_mean[i] = (sc_real_t)a->run_dv[i] * a->cfg.dv_lsb / T;
+        w_mean[i] = (sc_real_t)a->run_dth[i] * cfg->dtheta_lsb / T;
+        f_mean[i] = (sc_real_t)a->run_dv[i] * cfg->dv_lsb / T;
     }
     return SC_OK;
 }

@@ -81,7 +81,7 @@ SC_COLD sc_status_t sc_interval_align(sc_instance_t *c, int64_t t_us)
     sc_model_temps_t t;
     sc_status_t st;
     int i;
-    st = sc_rest_means(&c->rest, w, f);
+    st = sc_rest_means(&c->rest, &c->cfg, w, f);
     if (st != SC_OK) {
         return st;
     }
@@ -221,7 +221,7 @@ SC_SMALL sc_status_t sc_interval_integrate(sc_instance_t *c, const int32_t dth[3
     c->duration_s += dt;
     if (c->cfg.motion == SC_MOTION_HAND) {
         int ready;
-        (void)sc_rest_push(&c->rest, dth, dv, &ready); /* SC_E_ARG only: args valid */
+        (void)sc_rest_push(&c->rest, &c->cfg, dth, dv, &ready); /* SC_E_ARG only: args valid */
     }
     return SC_OK;
 }
@@ -254,10 +254,10 @@ SC_SMALL void sc_interval_close(sc_instance_t *c, int64_t t_us)
     c->u_hat_latched[1] = c->u_hat[1];
     c->u_hat_latched[2] = c->u_hat[2];
     c->temps_missing_latched = c->temps_missing;
-    /* moved by a hand: measured only if the unit was at rest for the whole
-     * interval and a block before it */
+    /* moved by a hand: measured only where the model holds (at rest, or
+     * turning steadily on a table) */
     c->moving_latched = c->cfg.motion == SC_MOTION_HAND
-                        && !sc_rest_still_since(&c->rest, c->acc_latched.n);
+                        && sc_rest_measurable(&c->rest, &c->cfg, c->acc_latched.n) == 0;
     if (c->moving_latched != 0u) {
         c->cnt.moving++;
     }
@@ -293,7 +293,7 @@ SC_COLD void sc_interval_bridge(sc_instance_t *c, const sc_intake_verdict_t *v)
             sc_interval_maybe_close(c, t_us);
         } else {
             int ready;
-            (void)sc_rest_push(&c->rest, v->bth, v->bv, &ready); /* SC_E_ARG only: args valid */
+            (void)sc_rest_push(&c->rest, &c->cfg, v->bth, v->bv, &ready); /* SC_E_ARG only: args valid */
         }
         c->cnt.bridged++;
     }

@@ -211,6 +211,13 @@ void sc_model_acc_reset(sc_model_acc_t *a, sc_real_t split_s)
     a->split = split_s;
 }
 
+SC_COLD sc_real_t sc_model_acc_turn(const sc_model_acc_t *a)
+{
+    const sc_real_t *const g = a->G1; /* G1[3 (3 l + j) + r]: the l = j terms */
+    const sc_real_t r[3] = {g[0] + g[12] + g[24], g[1] + g[13] + g[25], g[2] + g[14] + g[26]};
+    return sc_vec3_norm(r);
+}
+
 SC_SMALL void sc_model_acc_sample(sc_model_acc_t *a, const sc_real_t C[9],
                          const sc_real_t dtheta[3], const sc_real_t dv[3], sc_real_t dt_s)
 {

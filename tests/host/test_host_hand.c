@@ -1,9 +1,13 @@
 /* test_host_hand.c - sc_gen's hand plans (--plan hand --hand ferraris|poses)
  * and hand re-mounts (--remount hand): the logs are deterministic and
  * host_sim reads every sample of them (none lost, rejected or saturated
- * away); every new option refuses values outside its range. Calibration
- * accuracy on hand motion is not asserted (the library's front end for it
- * is issue 14's later work): host_sim's phase and health are printed. */
+ * away); every new option refuses values outside its range. The paper's
+ * plan with hand re-mounts, calibrated with --motion hand (rests and the
+ * table's steady turns measured, the hand's moves only propagated), is
+ * consistent for the nav and mems grades. The hand sessions themselves
+ * (consumer grade) are run and printed, not asserted: docs/FERRARIS.md says
+ * why. */
+#include <math.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -56,7 +60,7 @@ static long gen_and_read(const char *name, const char *args, const char *grade)
     assert_int_equal(hj_num(r.input, "end", 0), 1);
     assert_int_equal(hj_num(r.input, "malformed", -1), 0);
     printf("    sc_gen %s (%s): %ld samples, %.1f s, none lost; host_sim: phase %s, health %s "
-           "(hand motion is later work)\n",
+           "(table mode)\n",
            args, grade, n, r.unit[0].duration_s, hj_str(r.unit[0].json, "phase"),
            hj_str(r.unit[0].json, "health"));
     ht_free_result(&r);
@@ -101,6 +105,78 @@ static void test_hand_remount_log_read_without_loss(void **state)
                  "mems");
 }
 
+/* RMS and worst |error| / sigma over every parameter with a truth. */
+static double worst_z(const ht_unit_t *u, double *rms)
+{
+    double w = 0.0, ss = 0.0;
+    int i, n = 0;
+    for (i = 0; i < u->n; i++) {
+        const double z = fabs(u->p[i].estimate - u->p[i].truth) / u->p[i].sigma;
+        assert_true(u->p[i].has_truth);
+        w = fmax(w, z);
+        ss += z * z;
+        n++;
+    }
+    *rms = sqrt(ss / n);
+    return w;
+}
+
+/* sc_gen GEN_ARGS, then host_sim --grade GRADE --motion hand; prints and
+ * returns the worst |error| / sigma (RMS in *rms, health in health). */
+static double calibrate_hand(const char *name, const char *gen_args, const char *grade, double *rms,
+                             char *health, size_t n)
+{
+    char log[512], out[600];
+    ht_result_t r;
+    double w;
+    snprintf(log, sizeof log, "%s", ht_path(name));
+    snprintf(out, sizeof out, "%s.json", log);
+    assert_int_equal(ht_sh("%s --log %s --grade %s %s --quiet", HT_GEN, log, grade, gen_args), 0);
+    assert_int_equal(ht_sh("%s --log %s --out %s --grade %s --motion hand --quiet 2>/dev/null",
+                           HT_HOST_SIM, log, out, grade),
+                     0);
+    assert_int_equal(ht_load_result(out, &r), 0);
+    assert_int_equal(r.n, 1);
+    w = worst_z(&r.unit[0], rms);
+    snprintf(health, n, "%s", hj_str(r.unit[0].json, "health"));
+    printf("    %s --grade %s, host_sim --motion hand: RMS |error|/sigma %.2f, worst %.2f, health %s, "
+           "moving %ld of %ld cycles\n", gen_args, grade, *rms, w, health,
+           (long)hj_num(hj_get(r.unit[0].json, "counters"), "moving", -1),
+           (long)hj_num(hj_get(r.unit[0].json, "counters"), "cycles", -1));
+    ht_free_result(&r);
+    return w;
+}
+
+static void test_hand_remounts_are_consistent_with_motion_hand(void **state)
+{
+    static const char *const grades[] = {"nav", "mems"};
+    char health[64];
+    double rms, w;
+    int g;
+    (void)state;
+    for (g = 0; g < 2; g++) {
+        w = calibrate_hand(grades[g][0] == 'n' ? "rm-nav.lcmlog" : "rm-mems.lcmlog",
+                           "--remount hand --seed 3", grades[g], &rms, health, sizeof health);
+        assert_true(rms >= 0.7 && rms <= 1.3);
+        assert_true(w < 4.0);
+        assert_string_equal(health, "ok");
+    }
+}
+
+static void test_hand_sessions_printed(void **state)
+{
+    static const char *const plans[] = {"--plan hand --hand ferraris --seed 4",
+                                        "--plan hand --hand poses --seed 3"};
+    char health[64];
+    double rms;
+    int k;
+    (void)state;
+    for (k = 0; k < 2; k++) {
+        (void)calibrate_hand(k == 0 ? "hs-ferraris.lcmlog" : "hs-poses.lcmlog", plans[k], "consumer",
+                             &rms, health, sizeof health);
+    }
+}
+
 static void test_hand_options_out_of_range(void **state)
 {
     static const char *const bad[] = {
@@ -141,6 +217,8 @@ int main(void)
         cmocka_unit_test(test_ferraris_log_read_without_loss),
         cmocka_unit_test(test_poses_log_read_without_loss),
         cmocka_unit_test(test_hand_remount_log_read_without_loss),
+        cmocka_unit_test(test_hand_remounts_are_consistent_with_motion_hand),
+        cmocka_unit_test(test_hand_sessions_printed),
         cmocka_unit_test(test_hand_options_out_of_range),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

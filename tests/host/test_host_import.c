@@ -23,6 +23,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <math.h>
 #include <string.h>
 #include <time.h>
 #include "ht_util.h"
@@ -1019,8 +1020,57 @@ static void test_ferraris_fixture(void **state)
     assert_int_equal(hj_num(r.input, "end", 0), 1);
     assert_int_equal(hj_num(r.input, "malformed", -1), 0);
     assert_float_equal(hj_num(hj_get(r.unit[0].json, "stream"), "sample_rate_hz", 0), 102.4, 0.0);
-    printf("    host_sim --grade mems: phase %s, health %s (calibrating it is later work)\n",
+    printf("    host_sim --grade mems (table mode, mems a priori): phase %s, health %s\n",
            hj_str(r.unit[0].json, "phase"), hj_str(r.unit[0].json, "health"));
+    ht_free_result(&r);
+}
+
+/* The Ferraris recording through host_sim --grade consumer --motion hand,
+ * beside imucal's calibration of it (fixture peer_selfcal.tsv: value and the
+ * peer's uncertainty per parameter). Issue 14 asks for all 21 within 3
+ * combined sigmas; this guards what holds now, health ok and at least 19
+ * (acc.gamma.yx and acc.gamma.zy are the two outside: docs/FERRARIS.md). */
+static void test_ferraris_beside_imucal(void **state)
+{
+    KEEP(out, "ferraris-hand.lcmlog");
+    char line[256], name[64];
+    double v, u;
+    ht_result_t r;
+    FILE *f;
+    int within = 0, n = 0, i;
+    (void)state;
+    assert_int_equal(import(FERRARIS, out, "--rate 102.4 --gyro gyr_x,gyr_y,gyr_z --gyro-unit "
+                                           "deg/s --acc acc_x,acc_y,acc_z --acc-unit m/s^2"),
+                     0);
+    assert_int_equal(ht_sh("%s --log %s --out %s --grade consumer --motion hand --quiet 2>/dev/null",
+                           HT_HOST_SIM, out, ht_path("ferraris-hand.json")),
+                     0);
+    assert_int_equal(ht_load_result(ht_path("ferraris-hand.json"), &r), 0);
+    assert_string_equal(hj_str(r.unit[0].json, "health"), "ok");
+    f = fopen(IMP_FIXTURE_DIR "/peer_selfcal.tsv", "r");
+    assert_non_null(f);
+    while (fgets(line, sizeof line, f) != NULL) {
+        if (line[0] == '#' || sscanf(line, "%63s %lf %lf", name, &v, &u) != 3) {
+            continue;
+        }
+        for (i = 0; i < r.unit[0].n; i++) {
+            const ht_param_t *p = &r.unit[0].p[i];
+            if (strcmp(p->name, name) == 0) {
+                const double z = (p->estimate - v) / sqrt(p->sigma * p->sigma + u * u);
+                within += fabs(z) <= 3.0;
+                n++;
+                if (fabs(z) > 3.0) {
+                    printf("    %-14s selfcal %.6g, imucal %.6g: %+.2f combined sigmas\n", name,
+                           p->estimate, v, z);
+                }
+            }
+        }
+    }
+    fclose(f);
+    printf("    Ferraris, --grade consumer --motion hand: %d of %d within 3 combined sigmas of "
+           "imucal, health %s\n", within, n, hj_str(r.unit[0].json, "health"));
+    assert_int_equal(n, 21);
+    assert_true(within >= 19);
     ht_free_result(&r);
 }
 
@@ -1041,6 +1091,7 @@ int main(void)
         cmocka_unit_test(test_bad_input_both_modes),
         cmocka_unit_test(test_bounded_input),
         cmocka_unit_test(test_ferraris_fixture),
+        cmocka_unit_test(test_ferraris_beside_imucal),
     };
     return cmocka_run_group_tests_name("host: sc_import, a recording -> an LCM log", tests, NULL,
                                        NULL);

@@ -715,66 +715,91 @@ static void test_H10_consumer_grade_aligns_a_large_bias(void **state)
     assert_int_equal(sc_config_check(&cfg), SC_E_ARG);
 }
 
-/* SC_MOTION_HAND: 15 s at rest, a 90 deg turn about x in 5 s, 15 s at rest.
- * The turn's intervals only propagate (counted as moving) and measurements
- * resume at rest; with SC_MOTION_TABLE the same samples are measured
- * throughout. */
-static uint32_t hand_run(int16_t motion, uint32_t *used_turn_start, uint32_t *used_turn_end)
+/* 15 s at rest, a turn about x of `angle` rad in `turn_s` seconds, with a
+ * hand's profile (minimum jerk: the rate never steady) or a table's
+ * (constant rate), then 15 s at rest. Returns counters.moving; the
+ * measurements used 0.3 s into the turn and at its end. */
+static uint32_t turn_run(int16_t motion, int table, double angle, double turn_s,
+                         uint32_t *used_turn_start, uint32_t *used_turn_end)
 {
     sc_config_t cfg;
-    const double w = 18.0 * 3.14159265358979 / 180.0, g = 9.8155, dt = 0.01;
-    double carry[2] = {0.0, 0.0}, a = 0.0;
-    int k, j;
+    const double g = 9.8155, dt = 0.01;
+    const long k0 = 1500, k1 = 1500 + (long)(turn_s / dt + 0.5), kend = k1 + 1500;
+    double carry[3] = {0.0, 0.0, 0.0}, a_prev = 0.0;
+    long k;
+    int j;
     api_start();
     assert_int_equal(sc_config_default(&cfg, SC_GRADE_MEMS), SC_OK);
     cfg.motion = motion;
     assert_int_equal(sc_init(&A.c, &cfg), SC_OK);
-    for (k = 0; k < 3500; k++) {
-        const int turning = k >= 1500 && k < 2000;
-        const double am = turning ? a + 0.5 * w * dt : a;
+    for (k = 0; k < kend; k++) {
+        const double tau = k < k0 ? 0.0 : k >= k1 ? 1.0 : (double)(k + 1 - k0) / (double)(k1 - k0);
+        const double a = angle * (table ? tau : tau * tau * tau * (10.0 - 15.0 * tau + 6.0 * tau * tau));
+        const double am = 0.5 * (a + a_prev);
         const double f[2] = {g * sin(am), g * cos(am)};
-        int32_t th[3] = {turning ? (int32_t)(w * dt / 1e-7 + 0.5) : 0, 4, 6};
+        const double th = (a - a_prev) / 1e-7 + carry[2];
+        int32_t dth[3] = {(int32_t)floor(th + 0.5), 4, 6};
         int32_t dv[3] = {0, 0, 0};
+        carry[2] = th - dth[0];
         for (j = 0; j < 2; j++) {
             const double v = f[j] * dt / 1e-6 + carry[j];
             dv[1 + j] = (int32_t)floor(v + 0.5);
             carry[j] = v - dv[1 + j];
         }
-        if (turning) {
-            a += th[0] * 1e-7;
-        }
-        if (k == 1530) {
+        a_prev = a;
+        if (k == k0 + 30) {
             *used_turn_start = api_cnt()->meas_used;
         }
-        if (k == 2000) {
+        if (k == k1) {
             *used_turn_end = api_cnt()->meas_used;
         }
         A.t += 10000;
         A.seq++;
-        assert_int_equal(api_push(A.t, A.seq, th, dv, 0u), SC_OK);
+        assert_int_equal(api_push(A.t, A.seq, dth, dv, 0u), SC_OK);
     }
     assert_int_equal(sc_inspect(&A.c)->phase, SC_PHASE_RUNNING);
     return api_cnt()->moving;
 }
 
+/* SC_MOTION_HAND, a hand's 90 deg turn in 2 s: its intervals (and a block
+ * after it) only propagate, counted as moving; measured again at rest.
+ * SC_MOTION_TABLE measures the same samples throughout. */
 static void test_H11_hand_motion_is_measured_at_rest_only(void **state)
 {
     uint32_t s0, s1, moving;
     sc_result_t r;
     (void)state;
-    moving = hand_run(SC_MOTION_HAND, &s0, &s1);
+    moving = turn_run(SC_MOTION_HAND, 0, 1.5707963, 2.0, &s0, &s1);
     assert_int_equal(sc_get_result(&A.c, &r), SC_OK);
-    printf("    hand: moving %u of %u cycles, used %u (%u at the turn, %u after it), health %s\n",
+    printf("    hand: moving %u of %u cycles, used %u (%u in the turn, %u at its end), health %s\n",
            moving, r.counters.cycles, r.counters.meas_used, s0, s1, sc_health_str(r.health));
-    assert_true(moving >= 50u && moving <= 54u); /* the 5 s turn, and a block after it */
+    assert_true(moving >= 20u && moving <= 24u); /* the 2 s turn, and a block after it */
     assert_int_equal(s1, s0);                    /* nothing measured while turning */
     assert_true(r.counters.meas_used > s1 + 2u * 100u); /* measured again at rest */
     assert_int_equal(r.health, SC_HEALTH_OK);
     assert_healthy(&A.c);
-    moving = hand_run(SC_MOTION_TABLE, &s0, &s1);
-    printf("    table: moving %u, used %u at the turn, %u after it\n", moving, s0, s1);
+    moving = turn_run(SC_MOTION_TABLE, 0, 1.5707963, 2.0, &s0, &s1);
+    printf("    table: moving %u, used %u in the turn, %u at its end\n", moving, s0, s1);
     assert_int_equal(moving, 0u);
-    assert_true(s1 >= s0 + 2u * 45u); /* the table's turn is measured */
+    assert_true(s1 >= s0 + 2u * 15u); /* the table's turn is measured */
+}
+
+/* SC_MOTION_HAND on a turntable: a steady 10 deg/s turn of 20 s is measured
+ * once it has lasted SC_STEADY_MIN_S; only its start (and the rest's first
+ * block after it) propagate. */
+static void test_H12_steady_turn_is_measured_with_motion_hand(void **state)
+{
+    uint32_t s0, s1, moving;
+    sc_result_t r;
+    (void)state;
+    moving = turn_run(SC_MOTION_HAND, 1, 20.0 * 0.17453293, 20.0, &s0, &s1);
+    assert_int_equal(sc_get_result(&A.c, &r), SC_OK);
+    printf("    steady turn: moving %u of %u cycles, used %u in the turn's first 0.3 s, %u at its end, "
+           "health %s\n", moving, r.counters.cycles, s0, s1, sc_health_str(r.health));
+    assert_true(moving >= 10u && moving <= 16u); /* its first second, and the block boundaries */
+    assert_true(s1 >= s0 + 2u * 180u);            /* the other 19 s are measured */
+    assert_int_equal(r.health, SC_HEALTH_OK);
+    assert_healthy(&A.c);
 }
 
 /* ------------------------------------- rows S: the simulator, a short plan */
@@ -1163,6 +1188,7 @@ int main(void)
         cmocka_unit_test(test_H09_slow_rotation_is_not_rest),
         cmocka_unit_test(test_H10_consumer_grade_aligns_a_large_bias),
         cmocka_unit_test(test_H11_hand_motion_is_measured_at_rest_only),
+        cmocka_unit_test(test_H12_steady_turn_is_measured_with_motion_hand),
         cmocka_unit_test(test_S01_clean_short_plan_reference),
         cmocka_unit_test(test_S02_random_loss_is_bridged_and_consistent),
         cmocka_unit_test(test_S03_loss_bursts_realign_and_stay_consistent),

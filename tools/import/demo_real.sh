@@ -40,6 +40,16 @@ bash "$here/rest_consistency.sh" "$fix/example_ferraris_session.csv" 102.4 none=
     imucal="$fix/peer_selfcal.tsv" selfcal="$out/ferraris.json" >"$out/consistency.txt"
 echo "== gyro-predicted vs measured gravity from rest to rest (tools/import/rest_consistency.sh):"
 sed 's/^/   /' "$out/consistency.txt"
+# the same kind of session simulated, where the truth is known (sc_gen's
+# Ferraris-like hand plan, consumer grade): how far selfcal's estimates of
+# the two accelerometer misalignments are from it, in its own sigmas
+sim=$out/sim-ferraris.lcmlog
+"$bin/sc_gen" --plan hand --hand ferraris --grade consumer --seed 3 --log "$sim" --quiet
+"$bin/host_sim" --grade consumer --motion hand --log "$sim" --out "$out/sim-ferraris.json" \
+    --no-progress >"$out/sim-report.txt" 2>/dev/null || true
+grep -E '^  (acc\.gamma\.(yx|zy)|gyro\.theta\.xy|all) ' "$out/sim-report.txt" >"$out/sim-lines.txt" || true
+echo "== simulated Ferraris-like session, truth known (sc_gen --plan hand --hand ferraris --seed 3):"
+sed 's/^/   /' "$out/sim-lines.txt"
 if [ -n "${FERRARIS_PAGE:-}" ]; then
     {
         echo "# The Ferraris recording: selfcal beside imucal"
@@ -74,9 +84,25 @@ if [ -n "${FERRARIS_PAGE:-}" ]; then
         echo "sensors leaves only their noise: the densities measured at rest (MODEL.md 13) predict"
         echo "about 0.03 deg over these 5 to 15 s (the gyro angle random walk)."
         echo
-        echo '\`\`\`'
+        echo '```'
         cat "$out/consistency.txt"
-        echo '\`\`\`'
+        echo '```'
+        echo
+        echo "A simulated session of the same kind, where the truth is known (\`sc_gen"
+        echo "--plan hand --hand ferraris --grade consumer --seed 3\`, then \`host_sim --grade"
+        echo "consumer --motion hand\`): selfcal's errors on the two misalignments the peer"
+        echo "disagrees with, and on the gyro term they are coupled with, in selfcal's own"
+        echo "sigmas (columns: estimate, sigma, sigma0, truth, error, error/sigma; the last"
+        echo "line: all 36 parameters, RMS and worst error/sigma):"
+        echo
+        echo '```'
+        cat "$out/sim-lines.txt"
+        echo '```'
+        echo
+        echo "What decides the two on the recording is not settled: the rest-to-rest check"
+        echo "prefers selfcal's calibration as a whole, the peer's values rest on the six"
+        echo "faces being exactly axis-aligned, and selfcal's hand front end does not yet"
+        echo "survive every large initial error in simulation (issue 14, open)."
     } >"$FERRARIS_PAGE"
     echo "== wrote $FERRARIS_PAGE"
 fi
