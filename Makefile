@@ -204,6 +204,7 @@ help:
 	@echo "  make test         install prerequisites if missing, run every suite"
 	@echo "  make demo         generator -> LCM -> host_sim -> report and plot"
 	@echo "  make demo-real    a real recording (tests/fixtures/imucal-ferraris) -> sc_import -> host_sim"
+	@echo "  make ferraris-page  the same, into docs/FERRARIS.md; make hand-report: --motion hand runs"
 	@echo "  make host         sc_gen, host_sim, sc_import; also host-rtf host-accuracy host-golden host-lever"
 	@echo "  make bench        every measured number (host and M4 instructions, text, RAM, stack) against"
 	@echo "                   bench/baseline.txt with ratios; fails if a goal of bench/goals.txt is missed"

@@ -151,7 +151,7 @@ static int per_parameter(sc_config_t *c, const char *key, const char *name, cons
         if (!hit) {
             continue;
         }
-        r = (sc_real_t)(v / (double)info->si_per_unit);
+        r = (sc_real_t)(v / (double)info->unit->si_per_unit);
         if (!isfinite((double)r) || (is_sigma && !(r > 0))) {
             snprintf(why, WHY, "%s %s: %s is out of range for this build's %s", key, name, val,
                      SC_REAL_NAME);

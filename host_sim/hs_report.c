@@ -22,8 +22,8 @@ static void parameter_table(FILE *f, const hs_unit_t *u, const sc_result_t *r)
     fputc('\n', f);
     for (i = 0; i < r->n; i++) {
         const sc_state_info_t *inf = sc_state_info(SC_N_NAV + i);
-        const double k = 1.0 / (double)inf->si_per_unit;
-        fprintf(f, "  %-19s %-12s %12.6g %11.4g %11.4g", r->name[i], inf->eng_unit,
+        const double k = 1.0 / (double)inf->unit->si_per_unit;
+        fprintf(f, "  %-19s %-12s %12.6g %11.4g %11.4g", r->name[i], inf->unit->eng_unit,
                 (double)r->value[i] * k, (double)r->sigma[i] * k, (double)r->sigma0[i] * k);
         if (u->has_truth[i]) {
             const double e = (double)r->value[i] - u->truth[i];

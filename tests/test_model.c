@@ -70,7 +70,7 @@ static qd_t true_att(double t)
 
 static double si(int k)
 {
-    return (double)sc_state_info(k)->si_per_unit;
+    return (double)sc_state_info(k)->unit->si_per_unit;
 }
 
 /* Sensor error matrices and biases of parameter vector p (internal). */
@@ -168,6 +168,7 @@ static void run(const double *p_hat, const double u_hat[3], const double x0[3], 
     }
     assert_int_equal(sc_model_comp(pr, &temps, &comp), SC_OK);
     sc_model_acc_reset(&acc, (sc_real_t)(NSAMP * DT / 2));
+#if SC_WITH_LEVER
     {
         /* the previous sample (same motion) under the same compensation */
         double dth[3], dv[3];
@@ -177,12 +178,13 @@ static void run(const double *p_hat, const double u_hat[3], const double x0[3], 
             rth[i] = (sc_real_t)dth[i];
         }
         sc_model_comp_rate(&comp, rth, (sc_real_t)DT, w_prev);
-#if SC_WITH_LEVER
         for (i = 0; i < 3; i++) {
             acc.w_prev[i] = w_prev[i];
         }
-#endif
     }
+#else
+    w_prev[0] = w_prev[1] = w_prev[2] = (sc_real_t)0.0; /* ignored without a lever */
+#endif
     for (k = 0; k < NSAMP; k++) {
         double dth[3], dv[3], th_c[3], v_c[3], Cm[9];
         sc_real_t rth[3], rv[3], cth[3], cv[3], Cr[9], thr[3], vr[3];

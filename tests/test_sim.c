@@ -132,7 +132,7 @@ static void test_names_and_sigmas_match_params(void **state)
         if (j >= SC_SIM_P_ACC_BIAS) {
             assert_string_equal(sc_sim_param_name(j), info->name);
             assert_true(fabs(sc_sim_param_sigma(j, SC_GRADE_NAV) -
-                             (double)sc_state_sigma0(i, SC_GRADE_NAV) * (double)info->si_per_unit) <=
+                             (double)sc_state_sigma0(i, SC_GRADE_NAV) * (double)info->unit->si_per_unit) <=
                         1e-6 * sc_sim_param_sigma(j, SC_GRADE_NAV));
             nfound++;
         }

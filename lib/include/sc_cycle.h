@@ -30,4 +30,12 @@ sc_status_t sc_cycle_run(sc_instance_t *c);
  * or when the attitude estimate left the small-angle model). */
 sc_status_t sc_cycle_reset_frame(sc_instance_t *c);
 
+/* Right after an alignment (SC_MOTION_HAND): the rest's mean rate,
+ * compensated with the first interval's compensation, in the computed frame
+ * minus the filter's Earth rate, measures the vertical part of the gyro
+ * biases and of their temperature terms (docs/MODEL-NOTES.md "Hand
+ * motion"), which no rest shows as tilt. Gated and counted as a
+ * measurement. */
+void sc_cycle_rest_rate(sc_instance_t *c);
+
 #endif /* SC_CYCLE_H */

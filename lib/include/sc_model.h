@@ -75,8 +75,10 @@ void sc_model_correction(const sc_comp_t *c, const sc_real_t dtheta_raw[3],
  * changes (at an interval boundary) the caller re-derives w_prev of
  * sc_model_correction from the previous raw sample with it, so that a new
  * estimate does not look like an angular acceleration. */
+#if SC_WITH_LEVER
 void sc_model_comp_rate(const sc_comp_t *c, const sc_real_t dtheta_raw[3], sc_real_t dt_s,
                         sc_real_t w[3]);
+#endif
 
 /* Per-interval sums. While an interval runs, the sums of its two halves
  * (split at `split` s from its start, normally half the filter period) are

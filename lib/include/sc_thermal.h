@@ -196,6 +196,7 @@ sc_status_t sc_thermal_config_default(sc_thermal_config_t *cfg);
  * period period_us, from cfg's lsb_c and noise_c: q = (sqrt2/lag)^4 R dt.
  * SC_E_ARG for NULL, lag_s not in (0, 1000], period_us not in (0, 10 s]
  * or lsb_c/noise_c out of range. */
+/* [lib/ref: verification builds only, not in the firmware library] */
 sc_status_t sc_thermal_tune_for_lag(sc_thermal_config_t *cfg, sc_real_t lag_s,
                                     int32_t period_us);
 

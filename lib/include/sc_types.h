@@ -55,10 +55,14 @@ typedef enum {
  * mg, ppm, deg/h, ...) so that the U-D factors of a float32 build span a
  * sensible range; si_per_unit converts to SI. */
 typedef struct {
-    const char *name;       /* "acc.bias.x" (docs/INTERFACES.md) */
     const char *si_unit;    /* "m/s^2" */
     const char *eng_unit;   /* unit of the internal state and of reports: "mg" */
     sc_real_t si_per_unit;  /* SI value of one internal unit */
+} sc_unit_t;
+
+typedef struct {
+    const char *name;       /* "acc.bias.x" (docs/INTERFACES.md) */
+    const sc_unit_t *unit;  /* its group's units (shared) */
 } sc_state_info_t;
 
 /* Description of state i, 0 <= i < SC_N_STATES (NULL otherwise). */

@@ -24,3 +24,19 @@ SC_COLD sc_status_t sc_thermal_expected(const sc_thermal_config_t *cfg, int32_t 
     out->temp_noise_c = sc_sqrt(r * SC_R(3.0) * w0 / (SC_R(2.0) * SQRT2));
     return SC_OK;
 }
+
+SC_COLD sc_status_t sc_thermal_tune_for_lag(sc_thermal_config_t *cfg, sc_real_t lag_s,
+                                    int32_t period_us)
+{
+    sc_real_t w0, w2, dt;
+    if (cfg == NULL || !noise_ok(cfg->lsb_c, cfg->noise_c) || !sc_isfinite(lag_s) ||
+        !(lag_s > SC_R(0.0)) || lag_s > SC_R(1000.0) || period_us <= 0 ||
+        period_us > 10000000) {
+        return SC_E_ARG;
+    }
+    dt = (sc_real_t)period_us * US_TO_S;
+    w0 = SQRT2 / lag_s;
+    w2 = w0 * w0;
+    cfg->rate_psd = w2 * w2 * meas_var(cfg->lsb_c, cfg->noise_c) * dt;
+    return SC_OK;
+}

@@ -76,9 +76,17 @@ SC_COLD static void wait_static(sc_instance_t *c, const int32_t dth[3], const in
 {
     int ready = 0;
     (void)sc_rest_push(&c->rest, &c->cfg, dth, dv, &ready); /* SC_E_ARG only: args valid */
-    if (ready != 0 && sc_interval_align(c, utime_us) != SC_OK) {
-        c->cnt.numeric_errors++;
-        sc_rest_restart(&c->rest);
+    if (ready != 0) {
+        if (sc_interval_align(c, utime_us) != SC_OK) {
+            c->cnt.numeric_errors++;
+            sc_rest_restart(&c->rest);
+        } else if (c->cfg.motion == SC_MOTION_HAND) {
+            /* a hand's first poses are short: a vertical gyro bias of a few
+             * deg/s would become tens of degrees of azimuth, then of tilt,
+             * before a turn observed it (on a table the turns do, as in the
+             * paper's method); after the alignment's own frame is gone */
+            sc_cycle_rest_rate(c);
+        }
     }
 }
 

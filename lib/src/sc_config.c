@@ -90,7 +90,7 @@ SC_COLD static int int_in(int32_t v, int32_t lo, int32_t hi)
  * least SC_SCALE_DET_MIN (no real sensor is off by a factor of 4). */
 SC_COLD static int scales_usable(const sc_real_t p0[SC_N_STATES])
 {
-    const sc_real_t ppm = sc_state_info(SC_X_ACC_GAMMA)->si_per_unit;
+    const sc_real_t ppm = sc_state_info(SC_X_ACC_GAMMA)->unit->si_per_unit;
     const sc_real_t *const a = &p0[SC_X_ACC_GAMMA], *const g = &p0[SC_X_GYRO_THETA];
     sc_real_t m[9], det_a, det_g;
     int i;

@@ -43,7 +43,7 @@ SC_COLD static void turn_tilt(sc_instance_t *c, sc_real_t psi)
 SC_COLD static void release_magnitude_product(sc_instance_t *c, const sc_real_t eh[3], const sc_real_t v[3])
 {
     const sc_real_t k = SC_R(1.0) / (SC_R(2.0) * c->cfg.gravity * c->cfg.gravity
-                                     * sc_state_info(SC_X_ACC_GAMMA)->si_per_unit);
+                                     * sc_state_info(SC_X_ACC_GAMMA)->unit->si_per_unit);
     sc_real_t o2 = SC_R(0.0), n2 = SC_R(0.0), left = SC_R(0.0), an[3];
     int i, m;
     for (i = 0; i < 3; i++) {
@@ -75,8 +75,8 @@ SC_COLD static SC_NOINLINE void release_scale_products(sc_instance_t *c, const s
 {
     const sc_model_acc_t *const a = &c->acc_latched;
     const sc_real_t gm = c->cfg.gravity * SC_MRAD; /* m/s^2 per mrad of tilt */
-    const sc_real_t kg = sc_state_info(SC_X_ACC_GAMMA)->si_per_unit
-                         / sc_state_info(SC_X_ACC_BIAS)->si_per_unit;
+    const sc_real_t kg = sc_state_info(SC_X_ACC_GAMMA)->unit->si_per_unit
+                         / sc_state_info(SC_X_ACC_BIAS)->unit->si_per_unit;
     const sc_real_t x0 = c->x[SC_X_ATT], x1 = c->x[SC_X_ATT + 1];
     sc_real_t Pt[4], v[3], eh[3], q[3] = {SC_R(0.0), SC_R(0.0), SC_R(0.0)};
     int i, m;
@@ -135,7 +135,7 @@ SC_COLD static SC_NOINLINE void release_scale_products(sc_instance_t *c, const s
 SC_COLD static SC_NOINLINE void use_earth_magnitude(sc_instance_t *c)
 {
     const int e = SC_X_EARTH;
-    const sc_real_t si = sc_state_info(SC_X_EARTH)->si_per_unit;
+    const sc_real_t si = sc_state_info(SC_X_EARTH)->unit->si_per_unit;
     const sc_real_t U = c->u_sd[1] / si; /* Omega cos(phi), deg/h */
     const sc_real_t v0 = c->u_hat[0] / si, v1 = c->u_hat[1] / si;
     const sc_real_t vn = sc_sqrt(v0 * v0 + v1 * v1);
@@ -290,7 +290,7 @@ SC_SMALL static void health_stats(sc_instance_t *c, int i, sc_real_t nu, sc_real
 }
 
 /* The gated scalar updates. */
-SC_SMALL static void measure(sc_instance_t *c, int nmeas)
+SC_SMALL static SC_NOINLINE void measure(sc_instance_t *c, int nmeas)
 {
     const sc_model_rows_t *const o = &c->rows;
     int i;
@@ -309,6 +309,37 @@ SC_SMALL static void measure(sc_instance_t *c, int nmeas)
         }
         health_stats(c, i, nu, s);
     }
+}
+
+SC_COLD void sc_cycle_rest_rate(sc_instance_t *c)
+{
+    sc_model_rows_t *const o = &c->rows; /* free: no cycle runs before the next latch */
+    const sc_comp_t *const comp = &c->comp; /* the first interval's, from this rest's temperatures */
+    const sc_real_t T = (sc_real_t)c->rest.run_samples / c->cfg.sample_rate_hz;
+    const sc_real_t se = c->cfg.sigma0[SC_X_GYRO_THETA] * SC_R(1e-6) * SC_EARTH_RATE_RAD_S;
+    const sc_real_t *const up = &c->C_prev[6]; /* the computed frame's vertical, body axes */
+    sc_real_t w[3], f[3], e[3], wc[3], z = -c->u_hat[2];
+    int k;
+    if (sc_rest_means(&c->rest, &c->cfg, w, f) != SC_OK) {
+        return;
+    }
+    for (k = 0; k < 3; k++) {
+        e[k] = w[k] - comp->bg[k];
+    }
+    sc_mat3_mul_vec(comp->Mg, e, wc);
+    (void)memset(o->H, 0, sizeof o->H);
+    for (k = 0; k < 3; k++) {
+        /* (C' Mg)[U][k]: a bias error's vertical part */
+        const sc_real_t m = up[0] * comp->Mg[k] + up[1] * comp->Mg[3 + k] + up[2] * comp->Mg[6 + k];
+        z += up[k] * wc[k];
+        o->H[SC_X_GYRO_BIAS + k] = m;
+        o->H[SC_X_GYRO_BIAS_TC + k] = m * c->temps.dT_g[k];
+        o->H[SC_X_GYRO_BIAS_TDOT + k] = m * c->temps.Tdot_g[k];
+    }
+    o->z[0] = z / SC_DEGH;
+    clear_fixed(c, o->H);
+    o->r_mg2 = (c->cfg.gyro_arw * c->cfg.gyro_arw / T + se * se) / (SC_DEGH * SC_DEGH);
+    measure(c, 1);
 }
 
 /* Divergence detection and recovery, after every cycle's updates

@@ -221,9 +221,9 @@ SC_COLD void sc_rest_cfg_from(const sc_config_t *cfg, sc_rest_cfg_t *rc)
     {
         /* what the a priori errors allow a unit at rest to show: its gyro
          * bias on the rate, its bias and scale errors on |f| */
-        const sc_real_t sb = cfg->sigma0[SC_X_GYRO_BIAS] * sc_state_info(SC_X_GYRO_BIAS)->si_per_unit;
-        const sc_real_t sa = cfg->sigma0[SC_X_ACC_BIAS] * sc_state_info(SC_X_ACC_BIAS)->si_per_unit;
-        const sc_real_t ss = cfg->sigma0[SC_X_ACC_GAMMA] * sc_state_info(SC_X_ACC_GAMMA)->si_per_unit;
+        const sc_real_t sb = cfg->sigma0[SC_X_GYRO_BIAS] * sc_state_info(SC_X_GYRO_BIAS)->unit->si_per_unit;
+        const sc_real_t sa = cfg->sigma0[SC_X_ACC_BIAS] * sc_state_info(SC_X_ACC_BIAS)->unit->si_per_unit;
+        const sc_real_t ss = cfg->sigma0[SC_X_ACC_GAMMA] * sc_state_info(SC_X_ACC_GAMMA)->unit->si_per_unit;
         rc->rate_thr = SC_REST_RATE_RAD_S + SC_REST_SIGMAS * sb;
         rc->g_tol = SC_REST_G_TOL * cfg->gravity + SC_REST_SIGMAS * (sa + ss * cfg->gravity);
     }

@@ -16,7 +16,7 @@
 
 static sc_real_t si(int state)
 {
-    return sc_state_info(state)->si_per_unit;
+    return sc_state_info(state)->unit->si_per_unit;
 }
 
 /* out = (I + A)^-1 by the adjugate; SC_E_NAN if singular or not finite. */
@@ -130,6 +130,7 @@ static void lever_effect(const sc_real_t w[3], const sc_real_t dw[3], sc_real_t 
 }
 #endif
 
+#if SC_WITH_LEVER
 void sc_model_comp_rate(const sc_comp_t *c, const sc_real_t dtheta_raw[3], sc_real_t dt_s,
                         sc_real_t w[3])
 {
@@ -140,6 +141,7 @@ void sc_model_comp_rate(const sc_comp_t *c, const sc_real_t dtheta_raw[3], sc_re
         w[i] = (dtheta_raw[i] + e[i]) / dt_s - c->mbg[i];
     }
 }
+#endif
 
 void sc_model_correction(const sc_comp_t *c, const sc_real_t dtheta_raw[3],
                          const sc_real_t dv_raw[3], sc_real_t dt_s, sc_real_t w_prev[3],

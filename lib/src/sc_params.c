@@ -14,50 +14,59 @@
 #define PPM SC_R(1e-6)
 #define MM SC_R(1e-3)
 
-#define ROW3(grp, s, e, f) {grp ".x", (s), (e), (f)}, {grp ".y", (s), (e), (f)}, {grp ".z", (s), (e), (f)}
+#define ROW3(grp, u) {grp ".x", (u)}, {grp ".y", (u)}, {grp ".z", (u)}
 
 const uint8_t sc_acc_gamma_row[6] = {0, 1, 1, 2, 2, 2};
 const uint8_t sc_acc_gamma_col[6] = {0, 0, 1, 0, 1, 2};
 
-static const sc_state_info_t k_states[SC_N_STATES] = {
-    ROW3("att", "rad", "mrad", MRAD),
-    {"earth.e", "rad/s", "deg/h", DEGH},
-    {"earth.n", "rad/s", "deg/h", DEGH},
-    ROW3("acc.bias", "m/s^2", "mg", MG),
-    {"acc.gamma.xx", "1", "ppm", PPM},
-    {"acc.gamma.yx", "1", "ppm", PPM},
-    {"acc.gamma.yy", "1", "ppm", PPM},
-    {"acc.gamma.zx", "1", "ppm", PPM},
-    {"acc.gamma.zy", "1", "ppm", PPM},
-    {"acc.gamma.zz", "1", "ppm", PPM},
-    ROW3("gyro.bias", "rad/s", "deg/h", DEGH),
-    {"gyro.theta.xx", "1", "ppm", PPM},
-    {"gyro.theta.xy", "1", "ppm", PPM},
-    {"gyro.theta.xz", "1", "ppm", PPM},
-    {"gyro.theta.yx", "1", "ppm", PPM},
-    {"gyro.theta.yy", "1", "ppm", PPM},
-    {"gyro.theta.yz", "1", "ppm", PPM},
-    {"gyro.theta.zx", "1", "ppm", PPM},
-    {"gyro.theta.zy", "1", "ppm", PPM},
-    {"gyro.theta.zz", "1", "ppm", PPM},
-    ROW3("acc.bias_tc", "m/s^2/C", "ug/C", UG),
-    ROW3("acc.scale_tc", "1/C", "ppm/C", PPM),
-    ROW3("gyro.bias_tc", "rad/s/C", "deg/h/C", DEGH),
-    ROW3("gyro.scale_tc", "1/C", "ppm/C", PPM),
-    ROW3("gyro.bias_tdot", "rad/s/(C/s)", "deg/h/(C/s)", DEGH),
+static const sc_unit_t U_MRAD = {"rad", "mrad", MRAD};
+static const sc_unit_t U_DEGH = {"rad/s", "deg/h", DEGH};
+static const sc_unit_t U_MG = {"m/s^2", "mg", MG};
+static const sc_unit_t U_PPM = {"1", "ppm", PPM};
+static const sc_unit_t U_UG_C = {"m/s^2/C", "ug/C", UG};
+static const sc_unit_t U_PPM_C = {"1/C", "ppm/C", PPM};
+static const sc_unit_t U_DEGH_C = {"rad/s/C", "deg/h/C", DEGH};
+static const sc_unit_t U_DEGH_CS = {"rad/s/(C/s)", "deg/h/(C/s)", DEGH};
 #if SC_WITH_LEVER
-    ROW3("lever", "m", "mm", MM),
+static const sc_unit_t U_MM = {"m", "mm", MM};
 #endif
 #if SC_WITH_GSENS
-    {"gyro.gsens.xx", "rad/s/(m/s^2)", "deg/h/g", DEGH / SC_R(9.80665)},
-    {"gyro.gsens.xy", "rad/s/(m/s^2)", "deg/h/g", DEGH / SC_R(9.80665)},
-    {"gyro.gsens.xz", "rad/s/(m/s^2)", "deg/h/g", DEGH / SC_R(9.80665)},
-    {"gyro.gsens.yx", "rad/s/(m/s^2)", "deg/h/g", DEGH / SC_R(9.80665)},
-    {"gyro.gsens.yy", "rad/s/(m/s^2)", "deg/h/g", DEGH / SC_R(9.80665)},
-    {"gyro.gsens.yz", "rad/s/(m/s^2)", "deg/h/g", DEGH / SC_R(9.80665)},
-    {"gyro.gsens.zx", "rad/s/(m/s^2)", "deg/h/g", DEGH / SC_R(9.80665)},
-    {"gyro.gsens.zy", "rad/s/(m/s^2)", "deg/h/g", DEGH / SC_R(9.80665)},
-    {"gyro.gsens.zz", "rad/s/(m/s^2)", "deg/h/g", DEGH / SC_R(9.80665)},
+static const sc_unit_t U_DEGH_G = {"rad/s/(m/s^2)", "deg/h/g", DEGH / SC_R(9.80665)};
+#endif
+
+static const sc_state_info_t k_states[SC_N_STATES] = {
+    ROW3("att", &U_MRAD),
+    {"earth.e", &U_DEGH},
+    {"earth.n", &U_DEGH},
+    ROW3("acc.bias", &U_MG),
+    {"acc.gamma.xx", &U_PPM},
+    {"acc.gamma.yx", &U_PPM},
+    {"acc.gamma.yy", &U_PPM},
+    {"acc.gamma.zx", &U_PPM},
+    {"acc.gamma.zy", &U_PPM},
+    {"acc.gamma.zz", &U_PPM},
+    ROW3("gyro.bias", &U_DEGH),
+    {"gyro.theta.xx", &U_PPM},
+    {"gyro.theta.xy", &U_PPM},
+    {"gyro.theta.xz", &U_PPM},
+    {"gyro.theta.yx", &U_PPM},
+    {"gyro.theta.yy", &U_PPM},
+    {"gyro.theta.yz", &U_PPM},
+    {"gyro.theta.zx", &U_PPM},
+    {"gyro.theta.zy", &U_PPM},
+    {"gyro.theta.zz", &U_PPM},
+    ROW3("acc.bias_tc", &U_UG_C),
+    ROW3("acc.scale_tc", &U_PPM_C),
+    ROW3("gyro.bias_tc", &U_DEGH_C),
+    ROW3("gyro.scale_tc", &U_PPM_C),
+    ROW3("gyro.bias_tdot", &U_DEGH_CS),
+#if SC_WITH_LEVER
+    ROW3("lever", &U_MM),
+#endif
+#if SC_WITH_GSENS
+    {"gyro.gsens.xx", &U_DEGH_G}, {"gyro.gsens.xy", &U_DEGH_G}, {"gyro.gsens.xz", &U_DEGH_G},
+    {"gyro.gsens.yx", &U_DEGH_G}, {"gyro.gsens.yy", &U_DEGH_G}, {"gyro.gsens.yz", &U_DEGH_G},
+    {"gyro.gsens.zx", &U_DEGH_G}, {"gyro.gsens.zy", &U_DEGH_G}, {"gyro.gsens.zz", &U_DEGH_G},
 #endif
 };
 

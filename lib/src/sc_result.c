@@ -71,11 +71,11 @@ SC_COLD sc_status_t sc_get_result(const sc_calib_t *cal, sc_result_t *r)
     for (i = 0; i < SC_N_PARAMS; i++) {
         const int k = SC_N_NAV + i;
         const sc_state_info_t *inf = sc_state_info(k);
-        r->value[i] = (c->p[k] + c->x[k]) * inf->si_per_unit;
-        r->sigma[i] = sig[k] * inf->si_per_unit;
-        r->sigma0[i] = c->cfg.sigma0[k] * inf->si_per_unit;
+        r->value[i] = (c->p[k] + c->x[k]) * inf->unit->si_per_unit;
+        r->sigma[i] = sig[k] * inf->unit->si_per_unit;
+        r->sigma0[i] = c->cfg.sigma0[k] * inf->unit->si_per_unit;
         r->name[i] = inf->name;
-        r->unit[i] = inf->si_unit;
+        r->unit[i] = inf->unit->si_unit;
     }
     for (i = 0; i < 3; i++) {
         r->att_sigma_rad[i] = sig[SC_X_ATT + i] * SC_MRAD;

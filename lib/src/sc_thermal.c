@@ -39,31 +39,18 @@ SC_COLD sc_status_t sc_thermal_config_default(sc_thermal_config_t *cfg)
     }
     cfg->lsb_c = SC_R(1.0) / SC_R(256.0);
     cfg->noise_c = SC_R(0.005);
-    cfg->rate_psd = SC_R(0.0);
     cfg->rate_sigma_valid_c_s = SC_R(1e-3);
     cfg->min_c = SC_R(-60.0);
     cfg->max_c = SC_R(130.0);
     cfg->gap_us = 2000000;
     cfg->stuck_us = 10000000;
-    return sc_thermal_tune_for_lag(cfg, SC_R(4.0), 100000);
-}
-
-SC_COLD sc_status_t sc_thermal_tune_for_lag(sc_thermal_config_t *cfg, sc_real_t lag_s,
-                                    int32_t period_us)
-{
-    sc_real_t w0, w2, dt;
-    if (cfg == NULL || !noise_ok(cfg->lsb_c, cfg->noise_c) || !sc_isfinite(lag_s) ||
-        !(lag_s > SC_R(0.0)) || lag_s > SC_R(1000.0) || period_us <= 0 ||
-        period_us > 10000000) {
-        return SC_E_ARG;
+    {
+        /* sc_thermal_tune_for_lag(cfg, 4 s, 100 ms), the same arithmetic */
+        const sc_real_t dt = (sc_real_t)100000 * US_TO_S, w0 = SQRT2 / SC_R(4.0), w2 = w0 * w0;
+        cfg->rate_psd = w2 * w2 * meas_var(cfg->lsb_c, cfg->noise_c) * dt;
     }
-    dt = (sc_real_t)period_us * US_TO_S;
-    w0 = SQRT2 / lag_s;
-    w2 = w0 * w0;
-    cfg->rate_psd = w2 * w2 * meas_var(cfg->lsb_c, cfg->noise_c) * dt;
     return SC_OK;
 }
-
 
 SC_COLD sc_status_t sc_thermal_consts(const sc_thermal_config_t *cfg, sc_thermal_consts_t *k)
 {

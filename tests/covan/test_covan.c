@@ -153,8 +153,8 @@ static void release(dense_t *d, const sc_calib_t *cal, const double *phi, const 
     static const int gam_r[6] = {0, 1, 1, 2, 2, 2};
     static const int gam_c[6] = {0, 0, 1, 0, 1, 2};
     const double gm = (double)sc_inspect(cal)->cfg.gravity * 1e-3;
-    const double kg = (double)sc_state_info(SC_X_ACC_GAMMA)->si_per_unit
-                      / (double)sc_state_info(SC_X_ACC_BIAS)->si_per_unit;
+    const double kg = (double)sc_state_info(SC_X_ACC_GAMMA)->unit->si_per_unit
+                      / (double)sc_state_info(SC_X_ACC_BIAS)->unit->si_per_unit;
     const sc_model_acc_t *a = &sc_inspect(cal)->acc_latched;
     const double cs = cos(d->psi), sn = sin(d->psi);
     const double p0 = (double)sc_inspect(cal)->x[0] - dxc[0], p1 = (double)sc_inspect(cal)->x[1] - dxc[1];
@@ -201,7 +201,7 @@ static int earth_mag(const dense_t *d, const sc_calib_t *cal, double *h, double 
 {
     const double gain = 4.0, floor_degh = 1e-3, bias = 1e-3;
     const int e = SC_X_EARTH;
-    const double si = (double)sc_state_info(e)->si_per_unit;
+    const double si = (double)sc_state_info(e)->unit->si_per_unit;
     const double U = (double)sc_inspect(cal)->u_sd[1] / si;
     const double pee = d->P[e * N + e], pen = d->P[e * N + e + 1], pnn = d->P[(e + 1) * N + e + 1];
     const double v0 = (double)sc_inspect(cal)->u_hat[0] / si, v1 = (double)sc_inspect(cal)->u_hat[1] / si;
@@ -287,7 +287,7 @@ static void hook(void *user, const sc_calib_t *cal, int post)
              * and the turn) moved the tilt means by, so that the release
              * sees the tilt change of this cycle's measurements only */
             const int e = SC_X_EARTH;
-            const double si = (double)sc_state_info(e)->si_per_unit;
+            const double si = (double)sc_state_info(e)->unit->si_per_unit;
             const double v0 = (double)sc_inspect(cal)->u_hat[0] / si, v1 = (double)sc_inspect(cal)->u_hat[1] / si;
             const double z = (double)sc_inspect(cal)->u_sd[1] / si - sqrt(v0 * v0 + v1 * v1);
             const double nu = (z - hm[e] * (double)sc_inspect(cal)->x[e] - hm[e + 1] * (double)sc_inspect(cal)->x[e + 1])

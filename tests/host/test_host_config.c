@@ -33,14 +33,14 @@ static double sigma_si(const sc_config_t *c, const char *name)
 {
     const int i = sc_state_index(name);
     assert_true(i >= SC_N_NAV);
-    return (double)c->sigma0[i] * (double)sc_state_info(i)->si_per_unit;
+    return (double)c->sigma0[i] * (double)sc_state_info(i)->unit->si_per_unit;
 }
 
 static double p0_si(const sc_config_t *c, const char *name)
 {
     const int i = sc_state_index(name);
     assert_true(i >= SC_N_NAV);
-    return (double)c->p0[i] * (double)sc_state_info(i)->si_per_unit;
+    return (double)c->p0[i] * (double)sc_state_info(i)->unit->si_per_unit;
 }
 
 static int close_rel(double a, double b, double tol)

@@ -42,11 +42,11 @@ static void prior_term(const sc_calib_t *cal, const sc_config_t *cc, const doubl
     }
     for (b = SC_N_NAV; b < SC_N_STATES; b++) {
         const int sb = run_sim_index(b);
-        const double t = sb >= 0 ? truth[sb] / (double)sc_state_info(b)->si_per_unit : 0.0;
+        const double t = sb >= 0 ? truth[sb] / (double)sc_state_info(b)->unit->si_per_unit : 0.0;
         e0[b] = ((double)cc->p0[b] - t) / ((double)cc->sigma0[b] * (double)cc->sigma0[b]);
     }
     for (a = SC_N_NAV; a < SC_N_STATES; a++) {
-        const double u = (double)sc_state_info(a)->si_per_unit;
+        const double u = (double)sc_state_info(a)->unit->si_per_unit;
         double e = 0.0, v = 0.0;
         for (b = SC_N_NAV; b < SC_N_STATES; b++) {
             const double pab = (double)P[a * SC_N_STATES + b];
@@ -164,12 +164,12 @@ void run_sim_print(const run_sim_out_t *o)
            "sigma", "sigma0", "err/sig", "s0/sig", "sys/sig", "pri/sig", "internal units");
     for (i = 0; i < SC_N_PARAMS; i++) {
         const sc_state_info_t *inf = sc_state_info(SC_N_NAV + i);
-        const double u = (double)inf->si_per_unit;
+        const double u = (double)inf->unit->si_per_unit;
         printf("%-20s %13.5g %13.5g %13.5g %13.5g %8.2f %8.1f %8.2f %8.2f  %s\n", inf->name,
                o->truth[i] / u, o->err[i] / u, o->sigma[i] / u, o->sigma0[i] / u,
                o->err[i] / o->sigma[i], o->sigma0[i] / o->sigma[i],
                (o->err[i] - o->err_prior[i]) / o->sigma[i], o->prior_spread[i] / o->sigma[i],
-               inf->eng_unit);
+               inf->unit->eng_unit);
     }
     printf("sys/sig: (error - its a priori part -P P0^-1 (truth - p0)) / sigma, the part of the\n"
            "error a linear noise-free filter would not have; pri/sig: spread of that a priori\n"

@@ -87,7 +87,7 @@ static void print_table(const covan_out_t *out, int md)
         }
         printf(md ? "| %s | %.4g | %.4g | %.1f | %s | %s | %s (%+.2f) |\n"
                   : "%-20s %12.4g %12.4g %10.2f  %-14s %-7s %s (%+.2f)\n",
-               inf->name, out->sigma[k], out->sigma0[k], ratio, inf->eng_unit, flag, corr,
+               inf->name, out->sigma[k], out->sigma0[k], ratio, inf->unit->eng_unit, flag, corr,
                out->corr[k]);
     }
     printf("%stemperature coefficients >= 10x: %d of %d; limiting parameter: %s "

@@ -216,7 +216,7 @@ static int accumulate(char **files, int nfiles, const covan_out_t *out, mc_acc_t
     double si[NP];
     int i, k;
     for (k = 0; k < NP; k++) {
-        si[k] = (double)sc_state_info(SC_N_NAV + k)->si_per_unit;
+        si[k] = (double)sc_state_info(SC_N_NAV + k)->unit->si_per_unit;
     }
     for (i = 0; i < nfiles; i++) {
         jpar_t par[NP];
@@ -285,7 +285,7 @@ static void add_to_group(mc_sum_t *u, const char *name, int in, double r)
 static void param_row(mc_sum_t *u, const mc_acc_t *m, const covan_out_t *out, int k, int md)
 {
     const char *name = sc_state_info(SC_N_NAV + k)->name;
-    const char *unit = sc_state_info(SC_N_NAV + k)->eng_unit;
+    const char *unit = sc_state_info(SC_N_NAV + k)->unit->eng_unit;
     const double rms = sqrt(m->s2[k] / m->cnt[k]);
     const double r = rms / out->sigma[k];
     const double mb = m->sum[k] / m->cnt[k] / out->sigma[k];

@@ -7,13 +7,14 @@
 #   make demo-real   the Ferraris recording -> sc_import -> host_sim --grade consumer
 #                    --motion hand -> report, and the table beside imucal's calibration
 #   make ferraris-page  the same, and writes that table to docs/FERRARIS.md
+#   make hand-report    --motion hand on simulated hand sessions, re-mount plans and the recording
 
 IMP_OBJ := $(patsubst tools/import/%.c,$(HOST_B)/imp/%.o,$(wildcard tools/import/*.c))
 IMP_LIB_OBJ := $(filter-out $(HOST_B)/imp/imp_main.o,$(IMP_OBJ))
 SC_IMPORT := $(HOST_B)/sc_import
 IMP_FIXTURE := tests/fixtures/imucal-ferraris
 
-.PHONY: demo-real ferraris-page
+.PHONY: demo-real ferraris-page hand-report
 
 host: $(SC_IMPORT)
 
@@ -48,3 +49,7 @@ demo-real: prereqs
 ferraris-page: prereqs
 	@$(MAKE) --no-print-directory host
 	@FERRARIS_PAGE=docs/FERRARIS.md bash tools/import/demo_real.sh $(HOST_B) $(DEMO_REAL_OUT) $(IMP_FIXTURE)
+
+hand-report: prereqs
+	@$(MAKE) --no-print-directory host
+	@bash tools/import/hand_report.sh $(HOST_B) $(BUILD)/hand-report $(IMP_FIXTURE)

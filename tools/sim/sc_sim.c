@@ -85,7 +85,7 @@ double sc_sim_param_sigma(int i, sc_grade_t grade)
     if (info != NULL) {
         /* through float, so that SC_REAL=float and double builds draw the
          * very same truth */
-        return (double)(float)sc_state_sigma0(j, grade) * (double)(float)info->si_per_unit;
+        return (double)(float)sc_state_sigma0(j, grade) * (double)(float)info->unit->si_per_unit;
     }
     if (i < SC_SIM_P_GYRO_GSENS) {
         return 0.5; /* lever arm, m */
