@@ -4,9 +4,9 @@
  * away); every new option refuses values outside its range. The paper's
  * plan with hand re-mounts, calibrated with --motion hand (rests and the
  * table's steady turns measured, the hand's moves only propagated), is
- * consistent for the nav and mems grades. The hand sessions themselves
- * (consumer grade) are run and printed, not asserted: docs/FERRARIS.md says
- * why. */
+ * consistent for the nav and mems grades, and so are the hand sessions
+ * with the mems grade; with the consumer grade they are run and printed,
+ * not asserted (some seeds are not consistent: make hand-report). */
 #include <math.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -163,6 +163,25 @@ static void test_hand_remounts_are_consistent_with_motion_hand(void **state)
     }
 }
 
+/* The hand sessions with the mems grade (poses of 12 s: its alignment takes
+ * 10 s) are consistent and healthy with --motion hand. */
+static void test_mems_hand_sessions_are_consistent(void **state)
+{
+    static const char *const plans[] = {"--plan hand --hand ferraris --hand-rest 12 --seed 3",
+                                        "--plan hand --hand poses --hand-rest 12 --seed 3"};
+    char health[64];
+    double rms, w;
+    int k;
+    (void)state;
+    for (k = 0; k < 2; k++) {
+        w = calibrate_hand(k == 0 ? "hm-ferraris.lcmlog" : "hm-poses.lcmlog", plans[k], "mems", &rms,
+                           health, sizeof health);
+        assert_true(rms >= 0.7 && rms <= 1.3);
+        assert_true(w < 4.0);
+        assert_string_equal(health, "ok");
+    }
+}
+
 static void test_hand_sessions_printed(void **state)
 {
     static const char *const plans[] = {"--plan hand --hand ferraris --seed 4",
@@ -218,6 +237,7 @@ int main(void)
         cmocka_unit_test(test_poses_log_read_without_loss),
         cmocka_unit_test(test_hand_remount_log_read_without_loss),
         cmocka_unit_test(test_hand_remounts_are_consistent_with_motion_hand),
+        cmocka_unit_test(test_mems_hand_sessions_are_consistent),
         cmocka_unit_test(test_hand_sessions_printed),
         cmocka_unit_test(test_hand_options_out_of_range),
     };

@@ -13,7 +13,7 @@ mkdir -p "$out"
 line() { # NAME GRADE LOG
     "$bin/host_sim" --grade "$2" --motion hand --log "$3" --out "$out/r.json" --no-progress \
         >"$out/r.txt" 2>/dev/null || true
-    printf '%-44s %-9s health %-13s %s, moving %s\n' "$1" "$2" \
+    printf '%-58s %-9s health %-13s %s, moving %s\n' "$1" "$2" \
         "$(grep -o '"health": "[a-z_]*"' "$out/r.json" | cut -d'"' -f4)" \
         "$(awk '$1 == "all" {printf "RMS %s, worst %s", $3, $4}' "$out/r.txt")" \
         "$(grep -o 'moved by a hand[^,]*' "$out/r.txt" | grep -o '[0-9]* of [0-9]*' || echo 0)"
@@ -23,6 +23,13 @@ for plan in ferraris poses; do
         log=$out/$plan-$seed.lcmlog
         "$bin/sc_gen" --plan hand --hand $plan --grade consumer --seed $seed --log "$log" --quiet
         line "sc_gen --plan hand --hand $plan --seed $seed" consumer "$log"
+    done
+done
+for plan in ferraris poses; do
+    for seed in 3 4 5; do
+        log=$out/$plan-mems-$seed.lcmlog
+        "$bin/sc_gen" --plan hand --hand $plan --hand-rest 12 --grade mems --seed $seed --log "$log" --quiet
+        line "sc_gen --plan hand --hand $plan --hand-rest 12 --seed $seed" mems "$log"
     done
 done
 for grade in nav mems; do
