@@ -57,6 +57,18 @@ static inline uint32_t fuzz_u32(fuzz_in_t *in)
     const uint32_t a = fuzz_u16(in);
     return a | ((uint32_t)fuzz_u16(in) << 16);
 }
+/* n bytes into dst, as n fuzz_u8() calls would give them (0 past the end) */
+static inline void fuzz_bytes(fuzz_in_t *in, uint8_t *dst, size_t n)
+{
+    const size_t have = in->n - in->i, k = n < have ? n : have;
+    if (k > 0u) {
+        memcpy(dst, in->p + in->i, k);
+        in->i += k;
+    }
+    if (n > k) {
+        memset(dst + k, 0, n - k);
+    }
+}
 static inline int16_t fuzz_i16(fuzz_in_t *in)
 {
     return (int16_t)fuzz_u16(in);

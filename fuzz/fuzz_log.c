@@ -241,10 +241,8 @@ static void op_control(fuzz_in_t *in)
 static void op_raw_event(fuzz_in_t *in)
 {
     const char *ch = k_ch[fuzz_u8(in) & 7u];
-    int len = fuzz_u8(in), k;
-    for (k = 0; k < len; k++) {
-        g_msg[k] = fuzz_u8(in);
-    }
+    const int len = fuzz_u8(in);
+    fuzz_bytes(in, g_msg, (size_t)len);
     event(ch, g_msg, len, 0);
 }
 

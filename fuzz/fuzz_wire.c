@@ -193,9 +193,7 @@ int FUZZ_ENTRY(const uint8_t *data, size_t size)
             }
         } else {
             int i;
-            for (i = 0; i < len; i++) {
-                buf[i] = fuzz_u8(&in);
-            }
+            fuzz_bytes(&in, buf, (size_t)len);
             if ((sel & 0x08u) && len >= 8) {
                 const int64_t fp = sch_msg_fingerprint(k_ch[c].type);
                 for (i = 0; i < 8; i++) {

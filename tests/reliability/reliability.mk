@@ -62,32 +62,50 @@ FUZZ_LIB_SRC := $(wildcard lib/src/*.c)
 FUZZ_HOST_SRC := $(filter-out host_sim/hs_main.c,$(wildcard host_sim/*.c)) \
                  $(wildcard port/host/sch_*.c) port/host/port_posix.c
 
-$(FUZZ_B)/fuzz_intake: fuzz/fuzz_intake.c fuzz/fuzz_common.h $(FUZZ_LIB_SRC)
-	@mkdir -p $(FUZZ_B)
-	$(FUZZ_CC) $(FUZZ_FLAGS) -Ilib/include -DSC_REAL_DOUBLE=1 -Ifuzz $< $(FUZZ_LIB_SRC) -lm -o $@
-$(FUZZ_B)/fuzz_checkpoint: fuzz/fuzz_checkpoint.c fuzz/fuzz_common.h $(FUZZ_LIB_SRC)
-	@mkdir -p $(FUZZ_B)
-	$(FUZZ_CC) $(FUZZ_FLAGS) -Ilib/include -DSC_REAL_DOUBLE=1 -Ifuzz $< $(FUZZ_LIB_SRC) -lm -o $@
-$(FUZZ_B)/fuzz_config: fuzz/fuzz_config.c fuzz/fuzz_common.h $(FUZZ_LIB_SRC)
-	@mkdir -p $(FUZZ_B)
-	$(FUZZ_CC) $(FUZZ_FLAGS) -Ilib/include -DSC_REAL_DOUBLE=1 -Ifuzz $< $(FUZZ_LIB_SRC) -lm -o $@
-$(FUZZ_B)/fuzz_checkpoint_semantic: fuzz/fuzz_checkpoint.c fuzz/fuzz_common.h $(FUZZ_LIB_SRC)
-	@mkdir -p $(FUZZ_B)
-	$(FUZZ_CC) $(FUZZ_FLAGS) -DFUZZ_CK_SEMANTIC -Ilib/include -DSC_REAL_DOUBLE=1 -Ifuzz $< \
-	    $(FUZZ_LIB_SRC) -lm -o $@
-$(FUZZ_B)/fuzz_wire: fuzz/fuzz_wire.c fuzz/fuzz_common.h $(FUZZ_LIB_SRC) $(FUZZ_HOST_SRC) \
-                     $(LCMGEN_DIR)/.stamp
-	@mkdir -p $(FUZZ_B)
-	$(FUZZ_CC) $(FUZZ_FLAGS) -std=c99 -D_POSIX_C_SOURCE=200809L -Ilib/include -DSC_REAL_DOUBLE=1 \
-	    -Ifuzz -Iport -Iport/host -Ihost_sim -Itools/sim -isystem $(LCMGEN_DIR) $< $(FUZZ_LIB_SRC) \
-	    $(FUZZ_HOST_SRC) $(LCMGEN_C) -llcm -lm -o $@
+# The harness rules, instantiated once per flavour: $(1) the output
+# directory, $(2) the compiler flags, $(3) further flags for the library's
+# numeric kernels (FUZZ_KERNELS). The library is compiled file by file into
+# $(1)/lib/.
+define FUZZ_RULES
+$(1)/lib/%.o: lib/src/%.c $$(wildcard lib/include/*.h lib/src/*.h)
+	@mkdir -p $(1)/lib
+	$$(FUZZ_CC) $(2) $$(if $$(filter $$*,$$(FUZZ_KERNELS)),$(3)) -std=c99 -Ilib/include \
+	    -DSC_REAL_DOUBLE=1 -c $$< -o $$@
+$(1)/fuzz_intake: fuzz/fuzz_intake.c fuzz/fuzz_common.h $$(patsubst lib/src/%.c,$(1)/lib/%.o,$$(FUZZ_LIB_SRC))
+	$$(FUZZ_CC) $(2) -Ilib/include -DSC_REAL_DOUBLE=1 -Ifuzz $$< $$(filter %.o,$$^) -lm -o $$@
+$(1)/fuzz_checkpoint: fuzz/fuzz_checkpoint.c fuzz/fuzz_common.h $$(patsubst lib/src/%.c,$(1)/lib/%.o,$$(FUZZ_LIB_SRC))
+	$$(FUZZ_CC) $(2) -Ilib/include -DSC_REAL_DOUBLE=1 -Ifuzz $$< $$(filter %.o,$$^) -lm -o $$@
+$(1)/fuzz_config: fuzz/fuzz_config.c fuzz/fuzz_common.h $$(patsubst lib/src/%.c,$(1)/lib/%.o,$$(FUZZ_LIB_SRC))
+	$$(FUZZ_CC) $(2) -Ilib/include -DSC_REAL_DOUBLE=1 -Ifuzz $$< $$(filter %.o,$$^) -lm -o $$@
+$(1)/fuzz_checkpoint_semantic: fuzz/fuzz_checkpoint.c fuzz/fuzz_common.h $$(patsubst lib/src/%.c,$(1)/lib/%.o,$$(FUZZ_LIB_SRC))
+	$$(FUZZ_CC) $(2) -DFUZZ_CK_SEMANTIC -Ilib/include -DSC_REAL_DOUBLE=1 -Ifuzz $$< \
+	    $$(filter %.o,$$^) -lm -o $$@
+$(1)/fuzz_wire: fuzz/fuzz_wire.c fuzz/fuzz_common.h $$(patsubst lib/src/%.c,$(1)/lib/%.o,$$(FUZZ_LIB_SRC)) \
+                $$(FUZZ_HOST_SRC) $$(LCMGEN_DIR)/.stamp
+	$$(FUZZ_CC) $(2) -std=c99 -D_POSIX_C_SOURCE=200809L -Ilib/include -DSC_REAL_DOUBLE=1 \
+	    -Ifuzz -Iport -Iport/host -Ihost_sim -Itools/sim -isystem $$(LCMGEN_DIR) $$< $$(filter %.o,$$^) \
+	    $$(FUZZ_HOST_SRC) $$(LCMGEN_C) -llcm -lm -o $$@
+$(1)/fuzz_log: fuzz/fuzz_log.c fuzz/fuzz_common.h $$(patsubst lib/src/%.c,$(1)/lib/%.o,$$(FUZZ_LIB_SRC)) \
+               $$(FUZZ_HOST_SRC) $$(LCMGEN_DIR)/.stamp
+	$$(FUZZ_CC) $(2) -std=c99 -D_POSIX_C_SOURCE=200809L -Ilib/include -DSC_REAL_DOUBLE=1 \
+	    -Ifuzz -Iport -Iport/host -Ihost_sim -Itools/sim -isystem $$(LCMGEN_DIR) $$< $$(filter %.o,$$^) \
+	    $$(FUZZ_HOST_SRC) $$(LCMGEN_C) -llcm -lm -o $$@
+endef
 
-$(FUZZ_B)/fuzz_log: fuzz/fuzz_log.c fuzz/fuzz_common.h $(FUZZ_LIB_SRC) $(FUZZ_HOST_SRC) \
-                    $(LCMGEN_DIR)/.stamp
-	@mkdir -p $(FUZZ_B)
-	$(FUZZ_CC) $(FUZZ_FLAGS) -std=c99 -D_POSIX_C_SOURCE=200809L -Ilib/include -DSC_REAL_DOUBLE=1 \
-	    -Ifuzz -Iport -Iport/host -Ihost_sim -Itools/sim -isystem $(LCMGEN_DIR) $< $(FUZZ_LIB_SRC) \
-	    $(FUZZ_HOST_SRC) $(LCMGEN_C) -llcm -lm -o $@
+# `make fuzz` (CI): FUZZ_FLAGS everywhere. `make fuzz-long`: the same flags
+# (-O1, ASan + UBSan, nothing recovers, the same edge coverage) except that
+# the library's dense numeric kernels are compiled without libFuzzer's
+# comparison tracing (-fno-sanitize-coverage=trace-cmp): their integer
+# compares are fixed-dimension loop bounds and the CRC's byte count, and the
+# tracing call on every loop iteration was 65-85 % of an execution
+# (docs/RELIABILITY.md, "Fuzzing, longer"). Everything else, the harnesses
+# and the host code included, keeps trace-cmp.
+FUZZ_KERNELS := sc_crc sc_ud sc_model sc_interval sc_strapdown sc_math
+FUZZ_LONG_B := $(FUZZ_B)/long
+FUZZ_LONG_FLAGS := $(FUZZ_FLAGS)
+FUZZ_LONG_KERNEL_FLAGS := -fno-sanitize-coverage=trace-cmp
+$(eval $(call FUZZ_RULES,$(FUZZ_B),$(FUZZ_FLAGS),))
+$(eval $(call FUZZ_RULES,$(FUZZ_LONG_B),$(FUZZ_LONG_FLAGS),$(FUZZ_LONG_KERNEL_FLAGS)))
 
 # Each harness runs FUZZ_SECONDS on a scratch copy of its committed corpus
 # (new inputs go to build/fuzz/corpus-<h>, never into fuzz/corpus); a crash
@@ -112,30 +130,36 @@ fuzz: prereqs
 	echo "fuzz: $$total executions in total"; \
 	[ $$st -eq 0 ] || { echo "fuzz: crash(es), see $(FUZZ_B)/fuzz-*.log and $(FUZZ_B)/crash-*"; exit 1; }
 
-# Each harness for at least FUZZ_LONG_RUNS executions (default 10 million;
-# issue 13), one after the other, on a scratch copy of its corpus; prints
-# the executions, the time and the rate per harness. Hours on this machine:
-# see docs/RELIABILITY.md for the rates measured.
+# Each harness of FUZZ_LONG_HARNESSES (default all, cheapest first) for at
+# least FUZZ_LONG_RUNS executions (default 10 million; issue 13), one after
+# the other, with the -O2 build of build/fuzz/long/, on a scratch copy of its
+# corpus (build/fuzz/long/corpus-<h>); prints the executions, the time and
+# the rate per harness, and fails on a crash or a harness short of the count.
+# FUZZ_LONG_SECONDS (default 0: no limit) caps each harness's time, for a
+# run that must end by a deadline. Hours on this machine: docs/RELIABILITY.md.
 FUZZ_LONG_RUNS ?= 10000000
+FUZZ_LONG_SECONDS ?= 0
+FUZZ_LONG_HARNESSES ?= wire checkpoint config log intake
 fuzz-long: prereqs
 	@if ! command -v $(FUZZ_CC) >/dev/null 2>&1; then \
 	    echo "make fuzz-long: $(FUZZ_CC) not found (Debian package clang)"; exit 1; fi; \
-	$(MAKE) --no-print-directory $(patsubst %,$(FUZZ_B)/fuzz_%,$(REL_FUZZ)) || exit 1; \
+	$(MAKE) --no-print-directory $(patsubst %,$(FUZZ_LONG_B)/fuzz_%,$(FUZZ_LONG_HARNESSES)) || exit 1; \
 	st=0; \
-	for h in $(REL_FUZZ); do \
-	    mkdir -p $(FUZZ_B)/corpus-$$h; \
-	    log=$(FUZZ_B)/fuzz-long-$$h.log; \
+	for h in $(FUZZ_LONG_HARNESSES); do \
+	    mkdir -p $(FUZZ_LONG_B)/corpus-$$h; \
+	    log=$(FUZZ_LONG_B)/fuzz-long-$$h.log; \
 	    t0=$$(date +%s); \
-	    $(FUZZ_B)/fuzz_$$h -runs=$(FUZZ_LONG_RUNS) -print_final_stats=1 \
-	        -artifact_prefix=$(FUZZ_B)/crash-$$h- -max_len=8192 -timeout=10 \
-	        $(FUZZ_B)/corpus-$$h fuzz/corpus/$$h >$$log 2>&1 || st=1; \
+	    $(FUZZ_LONG_B)/fuzz_$$h -runs=$(FUZZ_LONG_RUNS) -print_final_stats=1 \
+	        -artifact_prefix=$(FUZZ_LONG_B)/crash-$$h- -max_len=8192 -timeout=10 \
+	        -max_total_time=$(FUZZ_LONG_SECONDS) \
+	        $(FUZZ_LONG_B)/corpus-$$h fuzz/corpus/$$h >$$log 2>&1 || st=1; \
 	    t1=$$(date +%s); \
 	    n=$$(sed -n 's/^stat::number_of_executed_units: *//p' $$log | tail -1); \
 	    echo "fuzz_$$h: $${n:-0} executions in $$((t1 - t0)) s ($$(( $${n:-0} / (t1 - t0 + 1) )) exec/s), $$(grep -c 'Test unit written' $$log) crash(es)"; \
 	    grep -m1 'runtime error\|ERROR: \|invariant violated' $$log | sed 's/^/    /'; \
 	    [ "$${n:-0}" -ge $(FUZZ_LONG_RUNS) ] || { echo "    fewer than $(FUZZ_LONG_RUNS) executions"; st=1; }; \
 	done; \
-	[ $$st -eq 0 ] || { echo "fuzz-long: failed, see $(FUZZ_B)/fuzz-long-*.log and $(FUZZ_B)/crash-*"; exit 1; }
+	[ $$st -eq 0 ] || { echo "fuzz-long: failed, see $(FUZZ_LONG_B)/fuzz-long-*.log and $(FUZZ_LONG_B)/crash-*"; exit 1; }
 
 # ---- cppcheck over lib/ -----------------------------------------------------
 # Errors (any `error` severity finding) fail; warnings/style are listed;
