@@ -214,6 +214,7 @@ help:
 	@echo "  make valgrind     the library suites under valgrind memcheck (VALGRIND_SUITES=...)"
 	@echo "  make covan        covariance analysis tool; make paper reruns docs/PAPER.md"
 	@echo "  make fuzz         libFuzzer harnesses (FUZZ_SECONDS=); make cppcheck; make soak"
+	@echo "  make fuzz-long    each harness to FUZZ_LONG_RUNS= executions (FUZZ_LONG_HARNESSES= FUZZ_LONG_SECONDS=)"
 	@echo "  make target       Cortex-M4F float32 libselfcal.a, test and bench firmware (build/target)"
 	@echo "  make target-test  target-check, then unit/storage/e2e tests under qemu-system-arm"
 	@echo "  make target-check no soft double, heap or stdio in the target library (also as linked)"
