@@ -168,7 +168,6 @@ SC_COLD static SC_NOINLINE void use_earth_magnitude(sc_instance_t *c)
     }
 }
 
-/* The interval's rows; the columns of groups held fixed cleared. */
 /* Clears the columns of the groups held fixed in three rows of n. */
 SC_SMALL static void clear_fixed(const sc_instance_t *c, sc_real_t *rows)
 {
@@ -182,6 +181,7 @@ SC_SMALL static void clear_fixed(const sc_instance_t *c, sc_real_t *rows)
     }
 }
 
+/* The interval's rows; the columns of groups held fixed cleared. */
 SC_SMALL static sc_status_t build_rows(sc_instance_t *c)
 {
     sc_model_env_t env;

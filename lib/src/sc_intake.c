@@ -279,9 +279,9 @@ SC_COLD static bool block_still(const sc_rest_t *a, const sc_config_t *cfg, int3
 SC_COLD int sc_rest_measurable(const sc_rest_t *a, const sc_config_t *cfg, int32_t n)
 {
     sc_real_t w[3], f[3];
-    bool steady, still = a->blk_n == 0 || block_still(a, cfg, a->blk_n, w, f, &steady);
-    if (a->blk_n == 0) {
-        steady = true;
+    bool steady = true, still = true; /* no samples since the last whole block */
+    if (a->blk_n > 0) {
+        still = block_still(a, cfg, a->blk_n, w, f, &steady);
     }
     if (still && a->run_blocks > 0 && a->run_samples >= n + a->cfg.block_len) {
         return 1;

@@ -147,39 +147,31 @@ static double calibrate_hand(const char *name, const char *gen_args, const char 
     return w;
 }
 
+/* calibrate_hand, then: RMS error/sigma in [0.7, 1.3], worst below 4, health ok. */
+static void assert_consistent(const char *name, const char *gen_args, const char *grade)
+{
+    char health[64];
+    double rms;
+    const double w = calibrate_hand(name, gen_args, grade, &rms, health, sizeof health);
+    assert_true(rms >= 0.7 && rms <= 1.3);
+    assert_true(w < 4.0);
+    assert_string_equal(health, "ok");
+}
+
 static void test_hand_remounts_are_consistent_with_motion_hand(void **state)
 {
-    static const char *const grades[] = {"nav", "mems"};
-    char health[64];
-    double rms, w;
-    int g;
     (void)state;
-    for (g = 0; g < 2; g++) {
-        w = calibrate_hand(grades[g][0] == 'n' ? "rm-nav.lcmlog" : "rm-mems.lcmlog",
-                           "--remount hand --seed 3", grades[g], &rms, health, sizeof health);
-        assert_true(rms >= 0.7 && rms <= 1.3);
-        assert_true(w < 4.0);
-        assert_string_equal(health, "ok");
-    }
+    assert_consistent("rm-nav.lcmlog", "--remount hand --seed 3", "nav");
+    assert_consistent("rm-mems.lcmlog", "--remount hand --seed 3", "mems");
 }
 
 /* The hand sessions with the mems grade (poses of 12 s: its alignment takes
  * 10 s) are consistent and healthy with --motion hand. */
 static void test_mems_hand_sessions_are_consistent(void **state)
 {
-    static const char *const plans[] = {"--plan hand --hand ferraris --hand-rest 12 --seed 3",
-                                        "--plan hand --hand poses --hand-rest 12 --seed 3"};
-    char health[64];
-    double rms, w;
-    int k;
     (void)state;
-    for (k = 0; k < 2; k++) {
-        w = calibrate_hand(k == 0 ? "hm-ferraris.lcmlog" : "hm-poses.lcmlog", plans[k], "mems", &rms,
-                           health, sizeof health);
-        assert_true(rms >= 0.7 && rms <= 1.3);
-        assert_true(w < 4.0);
-        assert_string_equal(health, "ok");
-    }
+    assert_consistent("hm-ferraris.lcmlog", "--plan hand --hand ferraris --hand-rest 12 --seed 3", "mems");
+    assert_consistent("hm-poses.lcmlog", "--plan hand --hand poses --hand-rest 12 --seed 3", "mems");
 }
 
 static void test_hand_sessions_printed(void **state)
