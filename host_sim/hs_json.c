@@ -133,6 +133,18 @@ static void unit(FILE *f, const hs_units_t *t, const hs_unit_t *u, const sc_resu
             sch_text_grade_name(t->grade),
             r->phase == SC_PHASE_RUNNING ? "running" : "wait_static",
             sc_health_str(r->health));
+    {
+        /* --passes: each pass's health, the last one's above */
+        const hs_prior_t *pr = hs_units_prior(t, u->unit_id);
+        if (pr != NULL) {
+            int k;
+            fputs("     \"pass_health\": [", f);
+            for (k = 0; k < pr->n_done; k++) {
+                fprintf(f, "\"%s\", ", sc_health_str(pr->health[k]));
+            }
+            fprintf(f, "\"%s\"],\n", sc_health_str(r->health));
+        }
+    }
     /* the imu_config_t the unit was configured with, as received */
     {
         const struct {

@@ -3,6 +3,7 @@
  * per unit -> SELFCAL_ESTIMATE, --out JSON, --trace CSV, a report on stdout.
  * Live and log runs share everything after the transport (sch_transport.h).
  */
+#include <math.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -19,6 +20,7 @@
 #include "sch_channels.h"
 #include "sch_transport.h"
 #include "sch_time.h"
+#include "sc_instance.h"
 
 /* Messages LCM may queue for us (its default, 30, drops samples at IMU rates). */
 #define HS_QUEUE_CAPACITY 100000
@@ -186,19 +188,84 @@ static int finish(hs_run_t *run, const hs_opts_t *o, hs_units_t *units, hs_intak
     return rc;
 }
 
+/* --passes: after pass pass_no (not the last), each configured unit's
+ * estimate becomes its next pass's a priori values (the user's are kept
+ * for recentre) and the pass's health is recorded. A unit whose pass
+ * failed (a numeric error, never aligned, nothing measured) or whose
+ * estimate is not finite starts again from the user's values: the same run
+ * again, its result that pass's. */
+static void carry(const hs_units_t *units, hs_prior_t *tab, int *n_tab, int pass_no, int passes)
+{
+    int i, k;
+    for (i = 0; i < units->n; i++) {
+        const hs_unit_t *u = &units->unit[i];
+        hs_prior_t *p = (hs_prior_t *)hs_units_prior(units, u->unit_id);
+        sc_coeffs_t co;
+        sc_result_t r;
+        int usable = 1;
+        if (!u->configured || hs_unit_result(u, &r) != SC_OK ||
+            sc_coeffs_from_calib(u->cal, &co) != SC_OK) {
+            continue;
+        }
+        if (p == NULL) {
+            if (*n_tab >= HS_MAX_UNITS) {
+                continue;
+            }
+            p = &tab[(*n_tab)++];
+            memset(p, 0, sizeof *p);
+            p->unit_id = u->unit_id;
+            memcpy(p->p0_user, sc_inspect(u->cal)->cfg.p0, sizeof p->p0_user);
+        }
+        if (p->n_done < HS_PASSES_MAX) {
+            p->health[p->n_done++] = r.health;
+        }
+        for (k = 0; k < SC_N_STATES; k++) {
+            usable = usable && isfinite((double)co.p[k]);
+        }
+        usable = usable && r.health != SC_HEALTH_NUMERIC_ERROR &&
+                 r.health != SC_HEALTH_NOT_STARTED && r.health != SC_HEALTH_NO_MEASUREMENT;
+        for (k = 0; k < SC_N_STATES; k++) {
+            p->p0[k] = k < SC_N_NAV ? 0 : (usable ? co.p[k] : p->p0_user[k]);
+        }
+        fprintf(stderr, "host_sim: pass %d of %d: unit %d %s%s\n", pass_no, passes,
+                (int)u->unit_id, sc_health_str(r.health),
+                usable ? "" : " (the next pass starts from the a priori values again)");
+    }
+}
+
+/* --passes: after a pass started from a previous estimate, each unit's
+ * posterior as if it had started from the user's a priori values
+ * (sc_recentre_prior, docs/MODEL-NOTES.md "Large initial errors"). */
+static void recentre(hs_units_t *units)
+{
+    int i;
+    for (i = 0; i < units->n; i++) {
+        hs_unit_t *u = &units->unit[i];
+        const hs_prior_t *p = hs_units_prior(units, u->unit_id);
+        if (u->configured && p != NULL && sc_recentre_prior(u->cal, p->p0_user) != SC_OK) {
+            fprintf(stderr, "host_sim: unit %d: the a priori values could not be restored\n",
+                    (int)u->unit_id);
+        }
+    }
+}
+
 int main(int argc, char **argv)
 {
     hs_opts_t o;
     hs_run_t run;
     hs_units_t *units = malloc(sizeof *units);
+    hs_prior_t *prior = calloc(HS_MAX_UNITS, sizeof *prior); /* --passes */
+    int n_prior = 0, pass_no = 1;
     hs_intake_t in;
     hs_progress_t pr;
     hs_ckpt_t ck;
     char err[4200];
     double wall0;
     int rc;
-    if (units == NULL) {
+    if (units == NULL || prior == NULL) {
         fprintf(stderr, "host_sim: out of memory\n");
+        free(units);
+        free(prior);
         return 1;
     }
     hs_opts_default(&o);
@@ -208,15 +275,17 @@ int main(int argc, char **argv)
             fprintf(stderr, "host_sim: %s (--help lists the options)\n", err);
         }
         free(units);
+        free(prior);
         return rc < 0 ? 2 : 0;
     }
+    signal(SIGINT, on_signal);
+    signal(SIGTERM, on_signal);
+    wall0 = hs_wall_now();
+pass: /* --passes N: the log again, from here */
     memset(&run, 0, sizeof run);
     hs_units_init(units, o.grade, (int64_t)(o.tick_s * 1e6 + 0.5), on_tick, &run);
     hs_intake_init(&in, units);
     hs_progress_init(&pr, o.progress);
-    signal(SIGINT, on_signal);
-    signal(SIGTERM, on_signal);
-    wall0 = hs_wall_now();
     memset(&ck, 0, sizeof ck);
     if (o.checkpoint_dir != NULL) {
         if (hs_ckpt_open(&ck, o.checkpoint_dir, o.checkpoint_every_s, o.checkpoint_sync, err,
@@ -224,6 +293,7 @@ int main(int argc, char **argv)
             fprintf(stderr, "host_sim: %s\n", err);
             hs_units_free(units);
             free(units);
+            free(prior);
             return 1;
         }
         ck.live = o.live;
@@ -234,6 +304,8 @@ int main(int argc, char **argv)
     }
     units->apriori = o.config_path != NULL ? &o.config.cfg : NULL; /* after any resume */
     units->motion = o.motion;
+    units->prior = prior;
+    units->n_prior = n_prior;
     rc = open_inputs(&run, &o, &in);
     if (rc == 0) {
         rc = run_loop(&run, &in, &o, &pr);
@@ -245,6 +317,15 @@ int main(int argc, char **argv)
         }
         hs_units_end(units, -1); /* final estimates of units still open */
         hs_progress_done(&pr);
+        if (n_prior > 0) {
+            recentre(units);
+        }
+        if (rc == 0 && !g_stop && pass_no < o.passes) {
+            carry(units, prior, &n_prior, pass_no++, o.passes);
+            sch_close(run.in);
+            hs_units_free(units);
+            goto pass;
+        }
         if (finish(&run, &o, units, &in) != 0) {
             rc = -1;
         }
@@ -278,5 +359,6 @@ int main(int argc, char **argv)
     }
     hs_units_free(units);
     free(units);
+    free(prior);
     return rc == 0 ? 0 : (rc == 3 ? 3 : 1);
 }

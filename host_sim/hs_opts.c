@@ -4,6 +4,7 @@
 #include <string.h>
 #include "sch_text.h"
 #include "hs_opts.h"
+#include "hs_units.h"
 
 void hs_opts_default(hs_opts_t *o)
 {
@@ -14,6 +15,7 @@ void hs_opts_default(hs_opts_t *o)
     o->progress = -1;
     o->checkpoint_every_s = 60.0;
     o->checkpoint_sync = 1;
+    o->passes = 1;
 }
 
 void hs_opts_usage(FILE *f)
@@ -44,7 +46,10 @@ void hs_opts_usage(FILE *f)
           "  --accept-damage    exit 0 for a damaged log too (default: exit 3; the result\n"
           "                     and the report say where the damage was)\n"
           "  --resume           with --checkpoint: start from its newest valid record (a\n"
-          "                     log is skipped up to it); none or damaged: from scratch\n",
+          "                     log is skipped up to it); none or damaged: from scratch\n"
+          "  --passes N         with --log: read it N times [1, 5] (default 1); each pass\n"
+          "                     starts from the last one's estimate, the a priori values\n"
+          "                     stay the user's (for large initial errors; docs/HOST.md)\n",
           f);
 }
 
@@ -149,6 +154,15 @@ int hs_opts_parse(int argc, char **argv, hs_opts_t *o, char *err, size_t n)
                 if (ranged(a, v, HS_TICK_MIN_S, HS_TICK_MAX_S, &o->tick_s, err, n) != 0) {
                     return -1;
                 }
+            } else if (strcmp(a, "--passes") == 0) {
+                double d;
+                if (sch_text_number(v, &d) != 0 || !(d >= 1.0 && d <= (double)HS_PASSES_MAX) ||
+                    d != (double)(int)d) {
+                    snprintf(err, n, "--passes: a whole number from 1 to %d, not '%s'",
+                             HS_PASSES_MAX, v);
+                    return -1;
+                }
+                o->passes = (int)d;
             } else if (strcmp(a, "--timeout") == 0) {
                 if (ranged(a, v, 0.0, HS_TIMEOUT_MAX_S, &o->timeout_s, err, n) != 0) {
                     return -1;
@@ -175,6 +189,12 @@ int hs_opts_parse(int argc, char **argv, hs_opts_t *o, char *err, size_t n)
     }
     if (o->resume && o->checkpoint_dir == NULL) {
         snprintf(err, n, "--resume needs --checkpoint DIR");
+        return -1;
+    }
+    if (o->passes > 1 && (o->live || o->checkpoint_dir != NULL || o->publish ||
+                          o->trace_csv != NULL)) {
+        snprintf(err, n, "--passes N > 1 is for --log alone (not with --lcm, --checkpoint, "
+                         "--publish or --trace)");
         return -1;
     }
     if (o->publish && o->live) {

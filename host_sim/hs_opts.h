@@ -32,6 +32,7 @@ typedef struct {
     const char *config_path;    /* --config FILE: the a priori model (hs_config.h) */
     hs_config_t config;         /* loaded by hs_opts_parse when config_path is set */
     int accept_damage;          /* --accept-damage: exit 0 for a damaged log */
+    int passes;                 /* --passes N: --log read N times (default 1) */
 } hs_opts_t;
 
 /* The range of every option (checked by hs_opts_parse; docs/HOST.md). */

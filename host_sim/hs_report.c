@@ -113,6 +113,18 @@ static void unit_report(FILE *f, const hs_units_t *t, const hs_unit_t *u)
             : r.health == SC_HEALTH_NUMERIC_ERROR ? ": a filter operation failed, do not use"
                                                  : "",
             c->reinflations, c->innov_biased, (double)r.nis);
+    {
+        const hs_prior_t *pr = hs_units_prior(t, u->unit_id);
+        if (pr != NULL) {
+            int k;
+            fprintf(f, "  passes %d (--passes): each from the last one's estimate, the a priori "
+                       "values the user's; health", pr->n_done + 1);
+            for (k = 0; k < pr->n_done; k++) {
+                fprintf(f, " %s,", sc_health_str(pr->health[k]));
+            }
+            fprintf(f, " %s\n", sc_health_str(r.health));
+        }
+    }
     if (r.groups_unobserved != 0u) {
         fprintf(f, "  NOT ESTIMATED: the temperature groups (bias_tc, scale_tc, bias_tdot): "
                    "no temperature reading in %u of %u cycles; held at their a priori\n",

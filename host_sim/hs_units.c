@@ -17,6 +17,17 @@ void hs_units_init(hs_units_t *t, sc_grade_t grade, int64_t tick_period_us, hs_t
     t->tick_user = user;
 }
 
+const hs_prior_t *hs_units_prior(const hs_units_t *t, int32_t unit_id)
+{
+    int i;
+    for (i = 0; i < t->n_prior; i++) {
+        if (t->prior[i].unit_id == unit_id) {
+            return &t->prior[i];
+        }
+    }
+    return NULL;
+}
+
 void hs_units_free(hs_units_t *t)
 {
     int i;
@@ -67,8 +78,10 @@ static int finite_positive(double v)
 
 /* A calibrator for this stream (malloc'ed), or NULL if the stream's
  * description or the library refuses it. */
-static sc_calib_t *start_calibration(const hs_units_t *t, const hs_stream_cfg_t *s)
+static sc_calib_t *start_calibration(const hs_units_t *t, const hs_stream_cfg_t *s,
+                                     int32_t unit_id)
 {
+    const hs_prior_t *pr = hs_units_prior(t, unit_id);
     sc_config_t c;
     sc_calib_t *cal;
     /* the library checks its configuration too; NaN and infinities are
@@ -93,6 +106,9 @@ static sc_calib_t *start_calibration(const hs_units_t *t, const hs_stream_cfg_t 
     c.gravity = (sc_real_t)s->gravity;
     if (t->motion >= 0) {
         c.motion = t->motion;
+    }
+    if (pr != NULL) {
+        memcpy(c.p0, pr->p0, sizeof c.p0); /* --passes: linearised at the last pass's result */
     }
     cal = malloc(sizeof *cal);
     if (cal == NULL || sc_init(cal, &c) != SC_OK) {
@@ -163,7 +179,7 @@ void hs_units_config(hs_units_t *t, const selfcal_imu_config_t *m)
         t->too_many_units++; /* every slot streams: no sc_init spent on it */
         return;
     }
-    cal = start_calibration(t, &s);
+    cal = start_calibration(t, &s, m->unit_id);
     if (cal == NULL) {
         count_refused(t, m->unit_id);
         return;

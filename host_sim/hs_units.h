@@ -73,6 +73,17 @@ typedef struct {
     long count;
 } hs_refused_t;
 
+/* host_sim --passes: what one unit_id carries from pass to pass. */
+#define HS_PASSES_MAX 5
+typedef struct {
+    int32_t unit_id;
+    sc_real_t p0[SC_N_STATES];      /* the next pass's a priori values (cfg.p0, internal
+                                       units): the previous pass's estimate */
+    sc_real_t p0_user[SC_N_STATES]; /* the user's, from the first pass's configuration */
+    int n_done;                     /* passes done */
+    sc_health_t health[HS_PASSES_MAX]; /* each pass's final health */
+} hs_prior_t;
+
 struct hs_units;
 /* Called when a unit's stream time passes a multiple of the tick period
  * (from its first sample) and once when it ends. */
@@ -85,6 +96,8 @@ typedef struct hs_units {
     int16_t motion;                 /* SC_MOTION_* over the a priori model's; -1: keep it */
     const sc_config_t *apriori;     /* NULL: the grade's defaults; else this model
                                        (host_sim --config), stream fields replaced */
+    const hs_prior_t *prior;        /* --passes: the previous passes' units (NULL: none) */
+    int n_prior;
     int64_t tick_period_us;
     hs_tick_fn tick;
     void *tick_user;
@@ -118,6 +131,8 @@ int hs_units_all_ended(const hs_units_t *t);
 /* The unit's result (sc_get_result); SC_E_STATE if not configured. */
 sc_status_t hs_unit_result(const hs_unit_t *u, sc_result_t *r);
 
+/* The unit's entry in t->prior, or NULL (first pass, or a unit new in it). */
+const hs_prior_t *hs_units_prior(const hs_units_t *t, int32_t unit_id);
 /* Samples rejected by the library (status, duplicates, order, range). */
 uint32_t hs_rejected_samples(const sc_counters_t *c);
 
