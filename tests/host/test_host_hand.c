@@ -121,10 +121,11 @@ static double worst_z(const ht_unit_t *u, double *rms)
     return w;
 }
 
-/* sc_gen GEN_ARGS, then host_sim --grade GRADE --motion hand; prints and
- * returns the worst |error| / sigma (RMS in *rms, health in health). */
-static double calibrate_hand(const char *name, const char *gen_args, const char *grade, double *rms,
-                             char *health, size_t n)
+/* sc_gen GEN_ARGS, then host_sim --grade GRADE --motion hand HOST_ARGS;
+ * prints and returns the worst |error| / sigma (RMS in *rms, health in
+ * health). */
+static double calibrate(const char *name, const char *gen_args, const char *grade,
+                        const char *host_args, double *rms, char *health, size_t n)
 {
     char log[512], out[600];
     ht_result_t r;
@@ -132,19 +133,25 @@ static double calibrate_hand(const char *name, const char *gen_args, const char 
     snprintf(log, sizeof log, "%s", ht_path(name));
     snprintf(out, sizeof out, "%s.json", log);
     assert_int_equal(ht_sh("%s --log %s --grade %s %s --quiet", HT_GEN, log, grade, gen_args), 0);
-    assert_int_equal(ht_sh("%s --log %s --out %s --grade %s --motion hand --quiet 2>/dev/null",
-                           HT_HOST_SIM, log, out, grade),
+    assert_int_equal(ht_sh("%s --log %s --out %s --grade %s %s --quiet 2>/dev/null", HT_HOST_SIM,
+                           log, out, grade, host_args),
                      0);
     assert_int_equal(ht_load_result(out, &r), 0);
     assert_int_equal(r.n, 1);
     w = worst_z(&r.unit[0], rms);
     snprintf(health, n, "%s", hj_str(r.unit[0].json, "health"));
-    printf("    %s --grade %s, host_sim --motion hand: RMS |error|/sigma %.2f, worst %.2f, health %s, "
-           "moving %ld of %ld cycles\n", gen_args, grade, *rms, w, health,
+    printf("    %s --grade %s, host_sim %s: RMS |error|/sigma %.2f, worst %.2f, health %s, "
+           "moving %ld of %ld cycles\n", gen_args, grade, host_args, *rms, w, health,
            (long)hj_num(hj_get(r.unit[0].json, "counters"), "moving", -1),
            (long)hj_num(hj_get(r.unit[0].json, "counters"), "cycles", -1));
     ht_free_result(&r);
     return w;
+}
+
+static double calibrate_hand(const char *name, const char *gen_args, const char *grade, double *rms,
+                             char *health, size_t n)
+{
+    return calibrate(name, gen_args, grade, "--motion hand", rms, health, n);
 }
 
 /* calibrate_hand, then: RMS error/sigma in [0.7, 1.3], worst below 4, health ok. */
@@ -174,18 +181,109 @@ static void test_mems_hand_sessions_are_consistent(void **state)
     assert_consistent("hm-poses.lcmlog", "--plan hand --hand poses --hand-rest 12 --seed 3", "mems");
 }
 
-static void test_hand_sessions_printed(void **state)
+/* The consumer grade's hand sessions (seeds 3, 4, 5 of both plans): one
+ * pass is linearised at errors of a few percent and is printed only (some
+ * end inconsistent or diverged); two passes (--passes 2) are healthy and,
+ * pooled, consistent (docs/MODEL-NOTES.md "Large initial errors"). */
+static void test_consumer_hand_sessions_two_passes(void **state)
 {
-    static const char *const plans[] = {"--plan hand --hand ferraris --seed 4",
-                                        "--plan hand --hand poses --seed 3"};
-    char health[64];
-    double rms;
-    int k;
+    static const char *const plans[] = {"ferraris", "poses"};
+    char gen[128], name[64], health[64];
+    double rms, ss = 0.0;
+    int k, seed, n = 0;
     (void)state;
     for (k = 0; k < 2; k++) {
-        (void)calibrate_hand(k == 0 ? "hs-ferraris.lcmlog" : "hs-poses.lcmlog", plans[k], "consumer",
-                             &rms, health, sizeof health);
+        for (seed = 3; seed <= 5; seed++) {
+            snprintf(gen, sizeof gen, "--plan hand --hand %s --seed %d", plans[k], seed);
+            snprintf(name, sizeof name, "hc-%s-%d.lcmlog", plans[k], seed);
+            (void)calibrate(name, gen, "consumer", "--motion hand", &rms, health, sizeof health);
+            assert_true(calibrate(name, gen, "consumer", "--motion hand --passes 2", &rms, health,
+                                  sizeof health) < 4.0);
+            assert_string_equal(health, "ok");
+            ss += rms * rms;
+            n++;
+        }
     }
+    rms = sqrt(ss / n);
+    printf("    --passes 2, the six sessions pooled: RMS |error|/sigma %.2f\n", rms);
+    assert_true(rms >= 0.7 && rms <= 1.3);
+}
+
+/* Nominal LSBs 10 % off (all six scale factors of a consumer unit on the
+ * three-cycle table plan): two passes converge and are consistent. */
+static void test_lsb_10_percent_two_passes(void **state)
+{
+    char drawn[512], truth[512], gen[700], health[64];
+    double rms;
+    (void)state;
+    snprintf(drawn, sizeof drawn, "%s", ht_path("lsb10-drawn.txt"));
+    snprintf(truth, sizeof truth, "%s", ht_path("lsb10-truth.txt"));
+    assert_int_equal(ht_sh("%s --log %s --grade consumer --seed 3 --write-truth %s --quiet", HT_GEN,
+                           ht_path("lsb10-draw.lcmlog"), drawn),
+                     0);
+    /* the drawn unit with its six scale factors 10 % off */
+    assert_int_equal(ht_sh("awk '$1 ~ /^(acc.gamma|gyro.theta).(xx|yy|zz)$/ {"
+                           "$2 = (++n %% 2 ? 0.1 : -0.1)} {print}' %s > %s && "
+                           "test $(grep -cE '^(acc.gamma|gyro.theta).(xx|yy|zz) -?0.1$' %s) = 6",
+                           drawn, truth, truth),
+                     0);
+    snprintf(gen, sizeof gen, "--seed 3 --truth %s", truth);
+    (void)calibrate("lsb10.lcmlog", gen, "consumer", "", &rms, health, sizeof health);
+    assert_true(calibrate("lsb10.lcmlog", gen, "consumer", "--passes 2", &rms, health,
+                          sizeof health) < 4.0);
+    assert_true(rms >= 0.7 && rms <= 1.3);
+    assert_string_equal(health, "ok");
+}
+
+/* Where one pass is already linear (mems, the table plan), a second pass
+ * recentred on the user's a priori values repeats it: every estimate
+ * within 0.5 sigma of the first pass's, every sigma within 1 %. */
+static void test_second_pass_repeats_a_linear_first(void **state)
+{
+    char log[512], o1[600], o2[600];
+    ht_result_t a, b;
+    int i;
+    (void)state;
+    snprintf(log, sizeof log, "%s", ht_path("lin.lcmlog"));
+    snprintf(o1, sizeof o1, "%s.1.json", log);
+    snprintf(o2, sizeof o2, "%s.2.json", log);
+    assert_int_equal(ht_sh("%s --log %s --grade mems --seed 3 --quiet", HT_GEN, log), 0);
+    assert_int_equal(ht_sh("%s --log %s --out %s --grade mems --quiet 2>/dev/null", HT_HOST_SIM,
+                           log, o1),
+                     0);
+    assert_int_equal(ht_sh("%s --log %s --out %s --grade mems --passes 2 --quiet 2>/dev/null",
+                           HT_HOST_SIM, log, o2),
+                     0);
+    assert_int_equal(ht_load_result(o1, &a), 0);
+    assert_int_equal(ht_load_result(o2, &b), 0);
+    assert_int_equal(a.unit[0].n, b.unit[0].n);
+    for (i = 0; i < a.unit[0].n; i++) {
+        const ht_param_t *p = &a.unit[0].p[i], *q = &b.unit[0].p[i];
+        const double d = fabs(q->estimate - p->estimate) / p->sigma;
+        if (!(d <= 0.5 && fabs(q->sigma / p->sigma - 1.0) <= 0.01)) {
+            printf("    %s: pass 2 - pass 1 = %.3f sigma, sigma ratio %.4f\n", p->name, d,
+                   q->sigma / p->sigma);
+        }
+        assert_true(d <= 0.5);
+        assert_true(fabs(q->sigma / p->sigma - 1.0) <= 0.01);
+    }
+    assert_int_equal(ht_sh("grep -q '\"pass_health\": \\[\"[a-z_]*\", \"ok\"\\]' %s", o2), 0);
+    ht_free_result(&a);
+    ht_free_result(&b);
+}
+
+/* --passes: a whole number in [1, 5], for --log alone. */
+static void test_passes_refused(void **state)
+{
+    static const char *const bad[] = {"--passes 0", "--passes 6", "--passes 1.5", "--passes x",
+                                      "--passes 2 --trace t.csv", "--passes 2 --publish",
+                                      "--passes 2 --checkpoint ."};
+    size_t k;
+    (void)state;
+    for (k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+        assert_int_equal(ht_sh("%s --log /dev/null %s 2>/dev/null", HT_HOST_SIM, bad[k]), 2);
+    }
+    assert_int_equal(ht_sh("%s --lcm --passes 2 2>/dev/null", HT_HOST_SIM), 2);
 }
 
 static void test_hand_options_out_of_range(void **state)
@@ -230,7 +328,10 @@ int main(void)
         cmocka_unit_test(test_hand_remount_log_read_without_loss),
         cmocka_unit_test(test_hand_remounts_are_consistent_with_motion_hand),
         cmocka_unit_test(test_mems_hand_sessions_are_consistent),
-        cmocka_unit_test(test_hand_sessions_printed),
+        cmocka_unit_test(test_consumer_hand_sessions_two_passes),
+        cmocka_unit_test(test_lsb_10_percent_two_passes),
+        cmocka_unit_test(test_second_pass_repeats_a_linear_first),
+        cmocka_unit_test(test_passes_refused),
         cmocka_unit_test(test_hand_options_out_of_range),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
