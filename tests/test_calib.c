@@ -587,6 +587,232 @@ static void test_float_and_double_agree_with_golden(void **state)
 #endif
 }
 
+/* sc_recentre_prior (lib/ref): x += P P0^-1 (p0 - cfg.p0) with P the full
+ * covariance of the factors, P0 = diag(s^2) as sc_init set it (s = sigma0,
+ * or sigma0 * SC_FIXED_SIGMA_SCALE for a held group), no weight on the
+ * SC_N_NAV frame states; then cfg.p0 = p0. Checked against a dense double
+ * reference on a known non-diagonal P, then the identity it rests on with
+ * the library's own Bierman updates: a run from prior mean a recentred on
+ * b equals the run from prior mean b. */
+static double rc_pattern(int i, int j)
+{
+    /* fixed pseudo-random values in [-1, 1] */
+    const unsigned h = (unsigned)(i * 7919 + j * 104729 + 12345) * 2654435761u;
+    return (double)(h >> 8) / (double)(1u << 24) * 2.0 - 1.0;
+}
+
+static double rc_sigma(const sc_instance_t *ci, int k)
+{
+    return sc_estimated(ci, k) ? (double)ci->cfg.sigma0[k]
+                               : (double)ci->cfg.sigma0[k] * (double)SC_FIXED_SIGMA_SCALE;
+}
+
+/* The identity sc_recentre_prior rests on, with the library's Bierman
+ * update as measure() applies it (x is the part not yet applied to p, the
+ * innovation about p + x): 20 scalar measurements of 8 states, run A from
+ * cfg.p0 = a and recentred on b, run B from cfg.p0 = b. In this linear
+ * problem p + x must agree exactly (to rounding). */
+static void check_recentre_prior_matches_a_run_from_the_other_prior(void)
+{
+    enum { N = SC_N_STATES, M = 20, NS = 8 };
+    static sc_calib_t ca, cb;
+    static const int st[NS] = {SC_X_ATT + 0,          SC_X_ACC_BIAS + 0, SC_X_ACC_GAMMA + 2,
+                               SC_X_GYRO_BIAS + 1,    SC_X_GYRO_BIAS + 2, SC_X_GYRO_THETA + 0,
+                               SC_X_ACC_SCALE_TC + 1, SC_X_GYRO_BIAS_TC + 2};
+    const double tol = sizeof(sc_real_t) == sizeof(float) ? 1e-4 : 1e-9;
+    const double sr = 1.5; /* measurement noise sigma, normalised units */
+    sc_config_t cfg;
+    sc_instance_t *ia, *ib;
+    sc_real_t a[N], b[N], h[N];
+    double xt[N], z[M], worst = 0.0, naive = 0.0;
+    int j, k, q;
+    sc_config_default(&cfg, SC_GRADE_MEMS);
+    memcpy(a, cfg.p0, sizeof a);
+    for (q = 1; q < NS; q++) {
+        k = st[q];
+        a[k] += (sc_real_t)(0.2 * (double)cfg.sigma0[k] * rc_pattern(k, 2000));
+    }
+    memcpy(b, a, sizeof b);
+    for (q = 1; q < NS; q++) {
+        k = st[q];
+        b[k] += (sc_real_t)((double)cfg.sigma0[k] * (q % 2 ? 0.9 : -0.6));
+    }
+    for (k = 0; k < N; k++) {
+        xt[k] = (k < SC_N_NAV ? 0.0 : (double)a[k]) + 0.7 * (double)cfg.sigma0[k] * rc_pattern(k, 3000);
+    }
+    for (j = 0; j < M; j++) {
+        double v = 0.0;
+        for (q = 0; q < NS; q++) {
+            v += rc_pattern(j, 4000 + q) / (double)cfg.sigma0[st[q]] * xt[st[q]];
+        }
+        z[j] = v + sr * rc_pattern(j, 5000);
+    }
+    memcpy(cfg.p0, a, sizeof a);
+    assert_int_equal(sc_init(&ca, &cfg), SC_OK);
+    memcpy(cfg.p0, b, sizeof b);
+    assert_int_equal(sc_init(&cb, &cfg), SC_OK);
+    ia = sc_inspect_mut(&ca);
+    ib = sc_inspect_mut(&cb);
+    for (j = 0; j < M; j++) {
+        sc_instance_t *const ci[2] = {ia, ib};
+        int r;
+        memset(h, 0, sizeof h);
+        for (q = 0; q < NS; q++) {
+            h[st[q]] = (sc_real_t)(rc_pattern(j, 4000 + q) / (double)cfg.sigma0[st[q]]);
+        }
+        for (r = 0; r < 2; r++) {
+            double zp = z[j];
+            for (k = 0; k < N; k++) {
+                zp -= (double)h[k] * (double)ci[r]->p[k];
+            }
+            assert_int_equal(sc_ud_bierman_update(&ci[r]->ud, ci[r]->x, h, (sc_real_t)zp,
+                                                  (sc_real_t)(sr * sr), SC_R(0.0), NULL, NULL),
+                             SC_OK);
+        }
+    }
+    for (k = 0; k < N; k++) {
+        /* without recentring the two runs differ by about the prior shift */
+        const double d = fabs(((double)ia->p[k] + (double)ia->x[k]) - ((double)ib->p[k] + (double)ib->x[k]));
+        if (d / (double)cfg.sigma0[k] > naive) {
+            naive = d / (double)cfg.sigma0[k];
+        }
+    }
+    assert_int_equal(sc_recentre_prior(&ca, b), SC_OK);
+    for (k = 0; k < N; k++) {
+        const double d = fabs(((double)ia->p[k] + (double)ia->x[k]) - ((double)ib->p[k] + (double)ib->x[k]));
+        if (d / rc_sigma(ia, k) > worst) {
+            worst = d / rc_sigma(ia, k);
+        }
+    }
+    printf("    recentred run A vs run B: max |diff|/sigma0 %.3g (tol %.0e), not recentred %.3g\n",
+           worst, tol, naive);
+    assert_true(naive > 0.1);
+    assert_true(worst <= tol);
+}
+
+static void test_recentre_prior_against_dense_reference(void **state)
+{
+    enum { N = SC_N_STATES };
+    static sc_calib_t cal;
+    static double Pk[N * N], A[N * N];
+    static sc_real_t Pr[N * N];
+    const double tol = sizeof(sc_real_t) == sizeof(float) ? 1e-4 : 1e-9;
+    const int held = SC_X_GYRO_BIAS_TDOT + 1;
+    sc_config_t cfg;
+    sc_instance_t *c;
+    sc_real_t p0_new[N], p0_bad[N], x0[N], x1[N];
+    sc_ud_t ud0;
+    double s[N], w[N], dx_ref[N], mag[N], worst = 0.0, nav_gap = 0.0, dx_max = 0.0;
+    int i, j, k;
+    (void)state;
+
+    /* 1. an instance with one group held, its factors replaced by a dense SPD P */
+    sc_config_default(&cfg, SC_GRADE_MEMS);
+    cfg.groups &= ~SC_GROUP_GYRO_BIAS_TDOT;
+    assert_int_equal(sc_init(&cal, &cfg), SC_OK);
+    c = sc_inspect_mut(&cal);
+    assert_false(sc_estimated(c, held));
+    for (k = 0; k < N; k++) {
+        s[k] = rc_sigma(c, k);
+        assert_true(s[k] > 0.0);
+        for (j = 0; j < N; j++) {
+            A[k * N + j] = rc_pattern(k, j);
+        }
+    }
+    /* P = S (A A^T / N + 0.5 I) S: correlations up to about 0.5, the
+     * diagonal about s^2 */
+    for (i = 0; i < N; i++) {
+        for (j = 0; j < N; j++) {
+            double a = 0.0;
+            for (k = 0; k < N; k++) {
+                a += A[i * N + k] * A[j * N + k];
+            }
+            a = a / N + (i == j ? 0.5 : 0.0);
+            Pk[i * N + j] = s[i] * a * s[j];
+        }
+    }
+    for (i = 0; i < N; i++) {
+        for (j = 0; j < N; j++) {
+            Pr[i * N + j] = (sc_real_t)Pk[i * N + j];
+        }
+    }
+    assert_int_equal(sc_ud_factor(&c->ud, N, Pr), SC_OK);
+    /* the factors hold P_known (to rounding) */
+    assert_int_equal(sc_ud_to_cov(&c->ud, Pr), SC_OK);
+    for (i = 0; i < N * N; i++) {
+        assert_true(fabs((double)Pr[i] - Pk[i]) <= tol * sqrt(Pk[(i / N) * (N + 1)] * Pk[(i % N) * (N + 1)]));
+    }
+    for (k = 0; k < N; k++) {
+        c->x[k] = (sc_real_t)(0.3 * s[k] * rc_pattern(k, 1000));
+    }
+
+    /* 2. offsets on several parameters, one held state and one nav state */
+    memcpy(p0_new, c->cfg.p0, sizeof p0_new);
+    p0_new[SC_X_ACC_BIAS + 1] += (sc_real_t)(0.5 * s[SC_X_ACC_BIAS + 1]);
+    p0_new[SC_X_ACC_GAMMA + 3] += (sc_real_t)(-0.7 * s[SC_X_ACC_GAMMA + 3]);
+    p0_new[SC_X_GYRO_BIAS + 2] += (sc_real_t)(-0.8 * s[SC_X_GYRO_BIAS + 2]);
+    p0_new[SC_X_GYRO_THETA + 4] += (sc_real_t)(0.3 * s[SC_X_GYRO_THETA + 4]);
+    p0_new[SC_X_ACC_BIAS_TC] += (sc_real_t)(1.2 * s[SC_X_ACC_BIAS_TC]);
+    p0_new[held] += (sc_real_t)(0.4 * s[held]);
+    p0_new[SC_X_EARTH + 1] += (sc_real_t)(2.0 * s[SC_X_EARTH + 1]); /* no effect */
+    for (k = 0; k < N; k++) {
+        w[k] = k < SC_N_NAV ? 0.0 : ((double)p0_new[k] - (double)c->cfg.p0[k]) / (s[k] * s[k]);
+    }
+    for (i = 0; i < N; i++) {
+        double a = 0.0, m = 0.0, nav = 0.0;
+        for (k = 0; k < N; k++) {
+            a += Pk[i * N + k] * w[k];
+            m += fabs(Pk[i * N + k] * w[k]);
+        }
+        /* what a weight on the nav state would have added */
+        nav = Pk[i * N + SC_X_EARTH + 1] * ((double)p0_new[SC_X_EARTH + 1] - (double)c->cfg.p0[SC_X_EARTH + 1])
+              / (s[SC_X_EARTH + 1] * s[SC_X_EARTH + 1]);
+        dx_ref[i] = a;
+        mag[i] = m + fabs((double)c->x[i]);
+        if (fabs(nav) / mag[i] > nav_gap) {
+            nav_gap = fabs(nav) / mag[i];
+        }
+        if (fabs(a) / s[i] > dx_max) {
+            dx_max = fabs(a) / s[i];
+        }
+    }
+    assert_true(dx_max > 0.5);       /* the reference moves x by sigmas */
+    assert_true(nav_gap > 100.0 * tol); /* a nav weight would be seen */
+    memcpy(x0, c->x, sizeof x0);
+    ud0 = c->ud;
+    assert_int_equal(sc_recentre_prior(&cal, p0_new), SC_OK);
+    for (i = 0; i < N; i++) {
+        const double e = fabs(((double)c->x[i] - (double)x0[i]) - dx_ref[i]) / mag[i];
+        if (e > worst) {
+            worst = e;
+        }
+    }
+    printf("    recentre: max |dx - P P0^-1 dp| / scale %.3g (tol %.0e), max |dx|/s %.3g\n",
+           worst, tol, dx_max);
+    assert_true(worst <= tol);
+    assert_memory_equal(c->cfg.p0, p0_new, sizeof p0_new);
+    assert_memory_equal(&c->ud, &ud0, sizeof ud0); /* the variances unchanged */
+
+    /* 3. the same p0 again: nothing moves */
+    memcpy(x1, c->x, sizeof x1);
+    assert_int_equal(sc_recentre_prior(&cal, p0_new), SC_OK);
+    assert_memory_equal(c->x, x1, sizeof x1);
+    assert_memory_equal(c->cfg.p0, p0_new, sizeof p0_new);
+
+    /* 4. bad arguments */
+    assert_int_equal(sc_recentre_prior(NULL, p0_new), SC_E_ARG);
+    assert_int_equal(sc_recentre_prior(&cal, NULL), SC_E_ARG);
+    memcpy(p0_bad, p0_new, sizeof p0_bad);
+    p0_bad[SC_X_GYRO_BIAS] = (sc_real_t)NAN;
+    assert_int_equal(sc_recentre_prior(&cal, p0_bad), SC_E_NAN);
+    assert_memory_equal(c->x, x1, sizeof x1);
+    assert_memory_equal(c->cfg.p0, p0_new, sizeof p0_new);
+    assert_memory_equal(&c->ud, &ud0, sizeof ud0);
+
+    /* 5. the linear-Gaussian identity, with Bierman updates */
+    check_recentre_prior_matches_a_run_from_the_other_prior();
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -606,6 +832,7 @@ int main(void)
         cmocka_unit_test(test_degenerate_profiles_do_not_separate_bias_tdot),
         cmocka_unit_test(test_heading_uncertainty_of_gyrocompassing_keeps_gyro_biases_consistent),
         cmocka_unit_test(test_float_and_double_agree_with_golden),
+        cmocka_unit_test(test_recentre_prior_against_dense_reference),
     };
     return cmocka_run_group_tests_name("calib", tests, NULL, NULL);
 }
