@@ -808,6 +808,10 @@ static void test_recentre_prior_against_dense_reference(void **state)
     assert_memory_equal(c->x, x1, sizeof x1);
     assert_memory_equal(c->cfg.p0, p0_new, sizeof p0_new);
     assert_memory_equal(&c->ud, &ud0, sizeof ud0);
+    memcpy(p0_bad, p0_new, sizeof p0_bad);
+    p0_bad[SC_X_ATT] = (sc_real_t)NAN; /* a nav entry has no weight, but is not taken */
+    assert_int_equal(sc_recentre_prior(&cal, p0_bad), SC_E_NAN);
+    assert_memory_equal(c->cfg.p0, p0_new, sizeof p0_new);
 
     /* 5. the linear-Gaussian identity, with Bierman updates */
     check_recentre_prior_matches_a_run_from_the_other_prior();

@@ -105,9 +105,14 @@
 /* SC_MOTION_HAND: attitude noise of an interval the unit was moved in, per
  * radian turned (1 sigma, each axis): what a hand's fast turns leave
  * unmodelled (rate point samples integrated as increments, gyro scale
- * nonlinearity). docs/MODEL-NOTES.md "Hand motion". */
+ * nonlinearity, g-sensitivity), for the nav and mems grades and (larger:
+ * a consumer part's rate nonlinearity) the consumer grade.
+ * docs/MODEL-NOTES.md "Hand motion". */
 #ifndef SC_MOTION_ATT_NOISE
 #define SC_MOTION_ATT_NOISE SC_R(1e-3)
+#endif
+#ifndef SC_MOTION_ATT_NOISE_CONSUMER
+#define SC_MOTION_ATT_NOISE_CONSUMER SC_R(3e-3)
 #endif
 /* SC_MOTION_HAND also measures a steady turn, a turntable's: every block's
  * rate within SC_STEADY_TOL of the previous block's (plus SC_REST_RATE_RAD_S)

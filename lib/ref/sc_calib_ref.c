@@ -36,7 +36,7 @@ SC_COLD sc_status_t sc_recentre_prior(sc_calib_t *cal, const sc_real_t p0[SC_N_S
         const sc_real_t s = sc_estimated(c, k) ? c->cfg.sigma0[k]
                                                : c->cfg.sigma0[k] * SC_FIXED_SIGMA_SCALE;
         w[k] = k < SC_N_NAV ? SC_R(0.0) : (p0[k] - c->cfg.p0[k]) / (s * s);
-        if (!sc_isfinite(w[k])) {
+        if (!sc_isfinite(w[k]) || !sc_isfinite(p0[k])) {
             return SC_E_NAN;
         }
     }

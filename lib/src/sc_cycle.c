@@ -230,7 +230,9 @@ SC_SMALL static sc_status_t propagate(sc_instance_t *c)
     sc_real_t xa[3];
     int i, k;
     if (c->moving_latched != 0u) {
-        const sc_real_t a = sc_model_acc_turn(&c->acc_latched) * (SC_MOTION_ATT_NOISE / SC_MRAD);
+        const sc_real_t a = sc_model_acc_turn(&c->acc_latched) / SC_MRAD
+                            * (c->cfg.grade == SC_GRADE_CONSUMER ? SC_MOTION_ATT_NOISE_CONSUMER
+                                                                 : SC_MOTION_ATT_NOISE);
         for (i = 0; i < 3; i++) {
             q[i] += a * a;
         }

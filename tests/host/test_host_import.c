@@ -1042,7 +1042,8 @@ static void test_ferraris_beside_imucal(void **state)
     assert_int_equal(import(FERRARIS, out, "--rate 102.4 --gyro gyr_x,gyr_y,gyr_z --gyro-unit "
                                            "deg/s --acc acc_x,acc_y,acc_z --acc-unit m/s^2"),
                      0);
-    assert_int_equal(ht_sh("%s --log %s --out %s --grade consumer --motion hand --quiet 2>/dev/null",
+    assert_int_equal(ht_sh("%s --log %s --out %s --grade consumer --motion hand --passes 2 --quiet "
+                           "2>/dev/null",
                            HT_HOST_SIM, out, ht_path("ferraris-hand.json")),
                      0);
     assert_int_equal(ht_load_result(ht_path("ferraris-hand.json"), &r), 0);
@@ -1067,7 +1068,7 @@ static void test_ferraris_beside_imucal(void **state)
         }
     }
     fclose(f);
-    printf("    Ferraris, --grade consumer --motion hand: %d of %d within 3 combined sigmas of "
+    printf("    Ferraris, --grade consumer --motion hand --passes 2: %d of %d within 3 combined sigmas of "
            "imucal, health %s\n", within, n, hj_str(r.unit[0].json, "health"));
     assert_int_equal(n, 21);
     assert_true(within >= 19);

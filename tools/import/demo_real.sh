@@ -2,7 +2,7 @@
 # make demo-real: a real recording end to end. The imucal Ferraris session
 # (a hand-held 16-bit MEMS, 102.4 Hz, deg/s and m/s^2, no time stamps, no
 # temperature; tests/fixtures/imucal-ferraris) -> sc_import -> an LCM log ->
-# host_sim --grade consumer --motion hand -> the report on stdout, the result
+# host_sim --grade consumer --motion hand --passes 2 -> the report on stdout, the result
 # JSON, and the side-by-side table with imucal's calibration of the same
 # recording (tools/import/compare_peer.sh). With FERRARIS_PAGE=FILE the table
 # is also written to FILE (make ferraris-page: docs/FERRARIS.md).
@@ -19,9 +19,12 @@ echo "== sc_import: $fix/example_ferraris_session.csv -> $log"
 "$bin/sc_import" "$fix/example_ferraris_session.csv" "$log" --rate 102.4 \
     --gyro gyr_x,gyr_y,gyr_z --gyro-unit deg/s --acc acc_x,acc_y,acc_z --acc-unit m/s^2 \
     --name "imucal Ferraris session (MaD-Lab Erlangen, MIT)" --unit-id 1
-echo "== host_sim --grade consumer --motion hand --log $log --out $out/ferraris.json"
-"$bin/host_sim" --grade consumer --motion hand --log "$log" --out "$out/ferraris.json" \
+echo "== host_sim --grade consumer --motion hand --passes 2 --log $log --out $out/ferraris.json"
+"$bin/host_sim" --grade consumer --motion hand --passes 2 --log "$log" --out "$out/ferraris.json" \
     --no-progress >"$out/report.txt" 2>"$out/host_sim.err"
+# one pass, for the consistency check below
+"$bin/host_sim" --grade consumer --motion hand --log "$log" --out "$out/ferraris-1pass.json" \
+    --no-progress --quiet 2>/dev/null || true
 cat "$out/report.txt" "$out/host_sim.err"
 echo "== selfcal beside imucal's calibration of the same recording ($fix/README.md)"
 st=0
@@ -37,15 +40,16 @@ bash "$here/compare_peer.sh" "$out/ferraris_p0.json" "$fix/peer_selfcal.tsv" >"$
 echo "== started from the peer's calibration (p0 = peer): $(tail -1 "$out/peer_p0.md")"
 # each calibration's own consistency on the recording, no filter involved
 bash "$here/rest_consistency.sh" "$fix/example_ferraris_session.csv" 102.4 none=none \
-    imucal="$fix/peer_selfcal.tsv" selfcal="$out/ferraris.json" >"$out/consistency.txt"
-echo "== gyro-predicted vs measured gravity from rest to rest (tools/import/rest_consistency.sh):"
+    imucal="$fix/peer_selfcal.tsv" selfcal="$out/ferraris.json" selfcal1="$out/ferraris-1pass.json" \
+    >"$out/consistency.txt"
+echo "== rest to rest: gyro-predicted vs measured gravity; |f| at the rests (tools/import/rest_consistency.sh):"
 sed 's/^/   /' "$out/consistency.txt"
 # the same kind of session simulated, where the truth is known (sc_gen's
 # Ferraris-like hand plan, consumer grade): how far selfcal's estimates of
 # the two accelerometer misalignments are from it, in its own sigmas
 sim=$out/sim-ferraris.lcmlog
 "$bin/sc_gen" --plan hand --hand ferraris --grade consumer --seed 3 --log "$sim" --quiet
-"$bin/host_sim" --grade consumer --motion hand --log "$sim" --out "$out/sim-ferraris.json" \
+"$bin/host_sim" --grade consumer --motion hand --passes 2 --log "$sim" --out "$out/sim-ferraris.json" \
     --no-progress >"$out/sim-report.txt" 2>/dev/null || true
 grep -E '^  (acc\.gamma\.(yx|zy)|gyro\.theta\.xy|all) ' "$out/sim-report.txt" >"$out/sim-lines.txt" || true
 echo "== simulated Ferraris-like session, truth known (sc_gen --plan hand --hand ferraris --seed 3):"
@@ -58,7 +62,7 @@ if [ -n "${FERRARIS_PAGE:-}" ]; then
         echo "The recording, the peer's calibration and its mapping to selfcal's names:"
         echo "[tests/fixtures/imucal-ferraris/README.md](../tests/fixtures/imucal-ferraris/README.md)."
         echo "selfcal: \`sc_import\` (102.4 Hz, deg/s, m/s^2) -> \`host_sim --grade consumer"
-        echo "--motion hand\`, no section list, one pass. The combined sigma is"
+        echo "--motion hand --passes 2\`, no section list. The combined sigma is"
         echo "sqrt(sigma_selfcal^2 + u_peer^2) with the peer's uncertainty of issue 14"
         echo "(5 mg, 0.3 %, 0.02 deg/s, 0.5 %). SI units."
         echo
@@ -77,12 +81,15 @@ if [ -n "${FERRARIS_PAGE:-}" ]; then
         echo "## Each calibration's consistency on the recording"
         echo
         echo "No filter: \`tools/import/rest_consistency.sh\` finds the rests (0.1 s blocks,"
-        echo "rate below 8.5 deg/s, f steady within 0.1 m/s^2, at least 1.5 s), applies a"
-        echo "calibration to both sensors, integrates the gyro rates from the middle of one"
-        echo "rest to the middle of the next and compares the gravity direction it predicts"
-        echo "with the one the accelerometers measure there. A calibration right for both"
-        echo "sensors leaves only their noise: the densities measured at rest (MODEL.md 13) predict"
-        echo "about 0.03 deg over these 5 to 15 s (the gyro angle random walk)."
+        echo "rate below 8.5 deg/s, f steady within 0.1 m/s^2, at least 1.5 s) and applies a"
+        echo "calibration to both sensors. Two checks. Rest to rest: it integrates the gyro"
+        echo "rates from the middle of one rest to the middle of the next and compares the"
+        echo "gravity direction they predict with the one the accelerometers measure there"
+        echo "(the noise densities measured at rest, MODEL.md 13, predict about 0.03 deg over"
+        echo "these 5 to 15 s). |f|: the accelerometers alone, every rest sees the same"
+        echo "gravity, so the calibrated |f| should be the same at every rest (noise: well"
+        echo "under 0.1 mg for rests of seconds). \`selfcal\` is the two-pass result above,"
+        echo "\`selfcal1\` one pass."
         echo
         echo '```'
         cat "$out/consistency.txt"
@@ -90,19 +97,29 @@ if [ -n "${FERRARIS_PAGE:-}" ]; then
         echo
         echo "A simulated session of the same kind, where the truth is known (\`sc_gen"
         echo "--plan hand --hand ferraris --grade consumer --seed 3\`, then \`host_sim --grade"
-        echo "consumer --motion hand\`): selfcal's errors on the two misalignments the peer"
-        echo "disagrees with, and on the gyro term they are coupled with, in selfcal's own"
-        echo "sigmas (columns: estimate, sigma, sigma0, truth, error, error/sigma; the last"
+        echo "consumer --motion hand --passes 2\`): selfcal's errors on the two misalignments"
+        echo "the peer disagrees with, and on the gyro term they are coupled with, in selfcal's"
+        echo "own sigmas (columns: estimate, sigma, sigma0, truth, error, error/sigma; the last"
         echo "line: all 36 parameters, RMS and worst error/sigma):"
         echo
         echo '```'
         cat "$out/sim-lines.txt"
         echo '```'
         echo
-        echo "What decides the two on the recording is not settled: the rest-to-rest check"
-        echo "prefers selfcal's calibration as a whole, the peer's values rest on the six"
-        echo "faces being exactly axis-aligned, and selfcal's hand front end does not yet"
-        echo "survive every large initial error in simulation (issue 14, open)."
+        echo "What the checks say. On |f| the peer's accelerometer calibration is the"
+        echo "consistent one: its spread over the 13 rests is a fraction of a mg, selfcal's"
+        echo "several mg, almost all of it at the two faces held once (rest 3, x down; rest"
+        echo "5, y down), where selfcal's |f| is about 10 mg off. selfcal never used the"
+        echo "magnitude there: at a pose held before the horizontal accelerometer errors are"
+        echo "known, the magnitude's second-order term is too large and the component is"
+        echo "deferred (MODEL-NOTES \"Magnitude deferral\"), and those faces do not come back."
+        echo "The gyro-carried attitude between the rests then decides the accelerometer"
+        echo "errors across x and y, and on this recording it is not good to the mrad: with the"
+        echo "peer's accelerometer calibration held, selfcal's best gyro calibration still"
+        echo "leaves 0.75 deg RMS from rest to rest. So on acc.gamma.yx and zy (and the x and y"
+        echo "biases, which pass only because of the peer's 5 mg uncertainty) the evidence"
+        echo "favours the peer, not selfcal. The rest-to-rest check, which selfcal wins, is the"
+        echo "link selfcal fits, not an independent judge."
     } >"$FERRARIS_PAGE"
     echo "== wrote $FERRARIS_PAGE"
 fi

@@ -9,8 +9,10 @@
 # over the motion between them. CSV columns gyr_x gyr_y gyr_z (deg/s) and
 # acc_x acc_y acc_z (m/s^2) by name. Each CALIB is NAME=FILE, FILE either
 # host_sim's result JSON or a TSV "name value" in selfcal's names (SI);
-# NAME=none applies nothing. Prints one line per calibration: RMS, max and
-# each motion's angle in degrees.
+# NAME=none applies nothing. Prints two lines per calibration: RMS, max and
+# each motion's angle in degrees; and the spread of the calibrated |f| over
+# the rests (the accelerometers alone: every rest sees the same gravity).
+# RC_RESTS=1 in the environment also lists the rests.
 set -eu
 csv=$1
 rate=$2
@@ -95,5 +97,15 @@ for spec in "$@"; do
             ss += d * d; if (d > mx) mx = d; out = out sprintf(" %.2f", d)
         }
         printf "%-8s %d motions between %d rests: RMS %.3f deg, max %.3f deg; each:%s\n", name, nr - 1, nr, sqrt(ss / (nr - 1)), mx, out
+        # the accelerometers alone: |f| is the same gravity at every rest
+        sm = 0; sq = 0; out = ""
+        for (k = 1; k <= nr; k++) {
+            for (i = 1; i <= 3; i++) { fa[i] = 0
+                for (j = R0[k]; j < R1[k]; j++) fa[i] += F[j, i] / (R1[k] - R0[k]) }
+            g[k] = sqrt(fa[1]^2 + fa[2]^2 + fa[3]^2); sm += g[k]
+            if (ENVIRON["RC_RESTS"] != "") printf "rest %d: t %.1f..%.1f s, f %.3f %.3f %.3f\n", k, (R0[k] - 1) / rate, (R1[k] - 1) / rate, fa[1], fa[2], fa[3] }
+        sm /= nr
+        for (k = 1; k <= nr; k++) { sq += (g[k] - sm)^2; out = out sprintf(" %+.2f", (g[k] - sm) / 9.80665e-3) }
+        printf "%-8s |f| at the %d rests: mean %.5f m/s^2, spread (std) %.3f mg; each, mg from the mean:%s\n", name, nr, sm, sqrt(sq / nr) / 9.80665e-3, out
     }' - "$csv"
 done
