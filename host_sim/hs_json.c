@@ -143,6 +143,15 @@ static void unit(FILE *f, const hs_units_t *t, const hs_unit_t *u, const sc_resu
                 fprintf(f, "\"%s\", ", sc_health_str(pr->health[k]));
             }
             fprintf(f, "\"%s\"],\n", sc_health_str(r->health));
+            {
+                int w;
+                const double z = hs_pass_change(pr, r, &w);
+                if (w >= 0) {
+                    fprintf(f, "     \"pass_change\": {\"name\": \"%s\", \"sigmas\": ", r->name[w]);
+                    num(f, z, REAL_DIGITS);
+                    fputs("},\n", f);
+                }
+            }
         }
     }
     /* the imu_config_t the unit was configured with, as received */

@@ -123,6 +123,16 @@ static void unit_report(FILE *f, const hs_units_t *t, const hs_unit_t *u)
                 fprintf(f, " %s,", sc_health_str(pr->health[k]));
             }
             fprintf(f, " %s\n", sc_health_str(r.health));
+            {
+                int w;
+                const double z = hs_pass_change(pr, &r, &w);
+                if (w >= 0) {
+                    fprintf(f, "  the last pass moved %s most: %.2f sigma from the pass before%s\n",
+                            r.name[w], z, z > 1.0 ? " (over 1 sigma: one pass fewer was not enough; "
+                                                    "one more shows whether this is)"
+                                                  : "");
+                }
+            }
         }
     }
     if (r.groups_unobserved != 0u) {

@@ -28,6 +28,23 @@ const hs_prior_t *hs_units_prior(const hs_units_t *t, int32_t unit_id)
     return NULL;
 }
 
+double hs_pass_change(const hs_prior_t *p, const sc_result_t *r, int *which)
+{
+    double w = 0.0;
+    int i;
+    *which = -1;
+    for (i = 0; i < r->n && i < SC_N_PARAMS; i++) {
+        const int k = SC_N_NAV + i;
+        const double prev = (double)p->p0[k] * (double)sc_state_info(k)->unit->si_per_unit;
+        const double z = fabs((double)r->value[i] - prev) / (double)r->sigma[i];
+        if (r->sigma[i] > 0 && isfinite(z) && (*which < 0 || z > w)) {
+            w = z;
+            *which = i;
+        }
+    }
+    return w;
+}
+
 void hs_units_free(hs_units_t *t)
 {
     int i;

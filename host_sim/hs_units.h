@@ -133,6 +133,10 @@ sc_status_t hs_unit_result(const hs_unit_t *u, sc_result_t *r);
 
 /* The unit's entry in t->prior, or NULL (first pass, or a unit new in it). */
 const hs_prior_t *hs_units_prior(const hs_units_t *t, int32_t unit_id);
+/* --passes: the largest change of an estimate from the previous pass's
+ * (p->p0), in the last pass's sigmas, and its parameter index in *which;
+ * 0 with *which -1 if no parameter has a sigma. */
+double hs_pass_change(const hs_prior_t *p, const sc_result_t *r, int *which);
 /* Samples rejected by the library (status, duplicates, order, range). */
 uint32_t hs_rejected_samples(const sc_counters_t *c);
 

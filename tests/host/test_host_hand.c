@@ -268,6 +268,11 @@ static void test_second_pass_repeats_a_linear_first(void **state)
         assert_true(fabs(q->sigma / p->sigma - 1.0) <= 0.01);
     }
     assert_int_equal(ht_sh("grep -q '\"pass_health\": \\[\"[a-z_]*\", \"ok\"\\]' %s", o2), 0);
+    /* the largest change from pass 1, in sigmas: what a linear first pass leaves */
+    printf("    pass_change %s %.3f sigma\n", hj_str(hj_get(b.unit[0].json, "pass_change"), "name"),
+           hj_num(hj_get(b.unit[0].json, "pass_change"), "sigmas", -1));
+    assert_true(hj_num(hj_get(b.unit[0].json, "pass_change"), "sigmas", -1) >= 0.0);
+    assert_true(hj_num(hj_get(b.unit[0].json, "pass_change"), "sigmas", -1) <= 0.5);
     ht_free_result(&a);
     ht_free_result(&b);
 }
