@@ -147,7 +147,7 @@ static void unit(FILE *f, const hs_units_t *t, const hs_unit_t *u, const sc_resu
                 int w;
                 const double z = hs_pass_change(pr, r, &w);
                 if (w >= 0) {
-                    fprintf(f, "     \"pass_change\": {\"name\": \"%s\", \"sigmas\": ", r->name[w]);
+                    fprintf(f, "     \"pass_change\": {\"parameter\": \"%s\", \"sigmas\": ", r->name[w]);
                     num(f, z, REAL_DIGITS);
                     fputs("},\n", f);
                 }

@@ -269,7 +269,7 @@ static void test_second_pass_repeats_a_linear_first(void **state)
     }
     assert_int_equal(ht_sh("grep -q '\"pass_health\": \\[\"[a-z_]*\", \"ok\"\\]' %s", o2), 0);
     /* the largest change from pass 1, in sigmas: what a linear first pass leaves */
-    printf("    pass_change %s %.3f sigma\n", hj_str(hj_get(b.unit[0].json, "pass_change"), "name"),
+    printf("    pass_change %s %.3f sigma\n", hj_str(hj_get(b.unit[0].json, "pass_change"), "parameter"),
            hj_num(hj_get(b.unit[0].json, "pass_change"), "sigmas", -1));
     assert_true(hj_num(hj_get(b.unit[0].json, "pass_change"), "sigmas", -1) >= 0.0);
     assert_true(hj_num(hj_get(b.unit[0].json, "pass_change"), "sigmas", -1) <= 0.5);

@@ -13,7 +13,7 @@ FNR == NR {
     pv[$1] = $2; pu[$1] = $3; order[++n] = $1
     next
 }
-/"name": "/ {
+/"name": ".*"estimate": / {
     name = $0; sub(/.*"name": "/, "", name); sub(/".*/, "", name)
     e = $0; sub(/.*"estimate": /, "", e); sub(/,.*/, "", e)
     s = $0; sub(/.*"sigma": /, "", s); sub(/,.*/, "", s)
