@@ -40,6 +40,9 @@
 #error "IMP_FIXTURE_DIR: tests/fixtures/imucal-ferraris, absolute (set by tools/import/import.mk)"
 #endif
 #define HT_IMPORT HOST_BIN_DIR "/sc_import"
+#ifndef IMP_TOOLS_DIR
+#error "IMP_TOOLS_DIR: tools/import, absolute (set by tools/import/import.mk)"
+#endif
 #define FERRARIS IMP_FIXTURE_DIR "/example_ferraris_session.csv"
 
 /* ---- pieces ----------------------------------------------------------------- */
@@ -1073,6 +1076,40 @@ static void test_ferraris_beside_imucal(void **state)
     assert_int_equal(n, 21);
     assert_true(within >= 19);
     ht_free_result(&r);
+    {
+        /* the consistency checks of make demo-real: without a calibration the
+         * |f| of the 13 rests spread by tens of mg, with the peer's by a
+         * fraction of one (its accelerometer calibration is the consistent
+         * one: docs/FERRARIS.md); selfcal's is printed */
+        const char *cons = ht_path("consistency.txt");
+        double sn = -1, sp = -1, ss = -1;
+        assert_int_equal(ht_sh("bash %s/rest_consistency.sh %s 102.4 none=none imucal=%s "
+                               "selfcal=%s >%s",
+                               IMP_TOOLS_DIR, FERRARIS, IMP_FIXTURE_DIR "/peer_selfcal.tsv",
+                               ht_path("ferraris-hand.json"), cons),
+                         0);
+        f = fopen(cons, "r");
+        assert_non_null(f);
+        while (fgets(line, sizeof line, f) != NULL) {
+            double v2;
+            if (sscanf(line, "%63s |f| at the 13 rests: mean %*f m/s^2, spread (std) %lf mg", name,
+                       &v2) == 2) {
+                if (strcmp(name, "none") == 0) {
+                    sn = v2;
+                } else if (strcmp(name, "imucal") == 0) {
+                    sp = v2;
+                } else if (strcmp(name, "selfcal") == 0) {
+                    ss = v2;
+                }
+            }
+        }
+        fclose(f);
+        printf("    |f| spread over the 13 rests: none %.3f mg, imucal %.3f mg, selfcal %.3f mg\n",
+               sn, sp, ss);
+        assert_true(sn > 20.0);
+        assert_true(sp >= 0.0 && sp < 0.5);
+        assert_true(ss >= 0.0);
+    }
 }
 
 int main(void)

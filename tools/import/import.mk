@@ -31,7 +31,7 @@ $(HOST_B)/imp:
 
 # the suite: the pieces of imp_core/imp_opts linked in, the programs run
 $(HOST_B)/tests/test_host_import.o: HOST_TEST_CPPFLAGS += -Itools/import \
-    -DIMP_FIXTURE_DIR=\"$(CURDIR)/$(IMP_FIXTURE)\"
+    -DIMP_FIXTURE_DIR=\"$(CURDIR)/$(IMP_FIXTURE)\" -DIMP_TOOLS_DIR=\"$(CURDIR)/tools/import\"
 $(HOST_B)/tests/test_host_import: $(HOST_B)/tests/test_host_import.o $(HT_SUPPORT_OBJ) \
                                   $(IMP_LIB_OBJ) $(PORT_HOST_OBJ) $(LCMGEN_OBJ) $(LIB_A) \
                                   | $(SC_IMPORT) $(HOST_SIM)
