@@ -199,10 +199,13 @@ static void carry(const hs_units_t *units, hs_prior_t *tab, int *n_tab, int pass
     int i, k;
     for (i = 0; i < units->n; i++) {
         const hs_unit_t *u = &units->unit[i];
-        hs_prior_t *p = (hs_prior_t *)hs_units_prior(units, u->unit_id);
+        hs_prior_t *p = NULL;
         sc_coeffs_t co;
         sc_result_t r;
         int usable = 1;
+        for (k = 0; k < *n_tab; k++) {
+            p = tab[k].unit_id == u->unit_id ? &tab[k] : p;
+        }
         if (!u->configured || hs_unit_result(u, &r) != SC_OK ||
             sc_coeffs_from_calib(u->cal, &co) != SC_OK) {
             continue;
