@@ -86,10 +86,10 @@
 
 /* Rest detection (sc_intake.h): blocks of 1/SC_REST_BLOCKS_PER_S s; a block
  * is at rest when its mean rate is below SC_REST_RATE_RAD_S (0.5 deg/s)
- * plus SC_REST_SIGMAS a priori gyro bias sigmas, its |f| within
- * SC_REST_G_TOL g of gravity plus SC_REST_SIGMAS a priori accelerometer
- * bias and scale sigmas, and its mean f within SC_REST_JITTER g of the
- * run's first block. */
+ * plus what the a priori gyro biases allow (the norm of their p0 plus
+ * SC_REST_SIGMAS sigma0), its |f| within SC_REST_G_TOL g of gravity plus
+ * the same bound of the accelerometer biases and scale errors, and its
+ * mean f within SC_REST_JITTER g of the run's first block. */
 #ifndef SC_REST_BLOCKS_PER_S
 #define SC_REST_BLOCKS_PER_S SC_R(10.0)
 #endif

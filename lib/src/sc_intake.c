@@ -210,6 +210,22 @@ sc_intake_kind_t sc_intake_check(sc_intake_t *in, const sc_config_t *cfg, sc_cou
 
 /* ------------------------------------------------------ rest detection */
 
+/* What a group of n states from k can add to the rate or |f| at rest, SI:
+ * the norm of its a priori values (a unit started from a previous result
+ * has them large and its sigmas small) plus SC_REST_SIGMAS of its largest
+ * sigma. For acc.gamma all six, the misalignments with the scale errors:
+ * that only widens the bound. */
+SC_COLD static sc_real_t rest_bound(const sc_config_t *cfg, int k, int n)
+{
+    sc_real_t p2 = SC_R(0.0), s = SC_R(0.0);
+    int i;
+    for (i = k; i < k + n; i++) {
+        p2 += cfg->p0[i] * cfg->p0[i];
+        s = cfg->sigma0[i] > s ? cfg->sigma0[i] : s;
+    }
+    return (sc_sqrt(p2) + SC_REST_SIGMAS * s) * sc_state_info(k)->unit->si_per_unit;
+}
+
 SC_COLD void sc_rest_cfg_from(const sc_config_t *cfg, sc_rest_cfg_t *rc)
 {
     rc->block_len = (int32_t)(cfg->sample_rate_hz / SC_REST_BLOCKS_PER_S + SC_R(0.5));
@@ -219,13 +235,15 @@ SC_COLD void sc_rest_cfg_from(const sc_config_t *cfg, sc_rest_cfg_t *rc)
     rc->blocks_needed = (int32_t)((sc_real_t)cfg->align_s * cfg->sample_rate_hz
                                   / (sc_real_t)rc->block_len + SC_R(0.5));
     {
-        /* what the a priori errors allow a unit at rest to show: its gyro
-         * bias on the rate, its bias and scale errors on |f| */
-        const sc_real_t sb = cfg->sigma0[SC_X_GYRO_BIAS] * sc_state_info(SC_X_GYRO_BIAS)->unit->si_per_unit;
-        const sc_real_t sa = cfg->sigma0[SC_X_ACC_BIAS] * sc_state_info(SC_X_ACC_BIAS)->unit->si_per_unit;
-        const sc_real_t ss = cfg->sigma0[SC_X_ACC_GAMMA] * sc_state_info(SC_X_ACC_GAMMA)->unit->si_per_unit;
-        rc->rate_thr = SC_REST_RATE_RAD_S + SC_REST_SIGMAS * sb;
-        rc->g_tol = SC_REST_G_TOL * cfg->gravity + SC_REST_SIGMAS * (sa + ss * cfg->gravity);
+        /* what the a priori model allows a unit at rest to show: its gyro
+         * biases on the rate, its accelerometer biases and scale errors on
+         * |f|, each the a priori value plus SC_REST_SIGMAS sigmas (a unit
+         * started from a previous result has p0 large and sigma0 small) */
+        const sc_real_t sb = rest_bound(cfg, SC_X_GYRO_BIAS, 3);
+        const sc_real_t sa = rest_bound(cfg, SC_X_ACC_BIAS, 3);
+        const sc_real_t ss = rest_bound(cfg, SC_X_ACC_GAMMA, 6);
+        rc->rate_thr = SC_REST_RATE_RAD_S + sb;
+        rc->g_tol = SC_REST_G_TOL * cfg->gravity + sa + ss * cfg->gravity;
     }
     rc->jitter_thr = SC_REST_JITTER * cfg->gravity;
 }
@@ -243,7 +261,7 @@ SC_COLD sc_status_t sc_rest_init(sc_rest_t *a, const sc_rest_cfg_t *cfg)
     return SC_OK;
 }
 
-void sc_rest_restart(sc_rest_t *a)
+SC_COLD void sc_rest_restart(sc_rest_t *a)
 {
     sc_rest_cfg_t cfg = a->cfg;
     (void)memset(a, 0, sizeof *a);

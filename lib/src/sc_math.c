@@ -31,7 +31,7 @@ sc_real_t sc_vec3_dot(const sc_real_t a[3], const sc_real_t b[3])
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
 
-sc_real_t sc_vec3_norm(const sc_real_t a[3])
+SC_SMALL sc_real_t sc_vec3_norm(const sc_real_t a[3])
 {
     return sc_sqrt(sc_vec3_dot(a, a));
 }
@@ -45,7 +45,7 @@ void sc_mat3_mul_vec(const sc_real_t A[9], const sc_real_t x[3], sc_real_t out[3
 }
 
 
-void sc_mat3_mul(const sc_real_t A[9], const sc_real_t B[9], sc_real_t out[9])
+SC_SMALL void sc_mat3_mul(const sc_real_t A[9], const sc_real_t B[9], sc_real_t out[9])
 {
     int i, j;
     for (i = 0; i < 3; i++) {

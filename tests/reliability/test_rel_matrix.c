@@ -715,6 +715,39 @@ static void test_H10_consumer_grade_aligns_a_large_bias(void **state)
     assert_int_equal(sc_config_check(&cfg), SC_E_ARG);
 }
 
+/* A unit started from a previous result (a second session, or host_sim
+ * --passes): p0 holds the 4 deg/s bias and the 10 % scale error, sigma0 a
+ * hundredth of the consumer grade's. The rest detector's bounds are the a
+ * priori values plus four sigmas, so it aligns; with p0 = 0 and the same
+ * sigmas the same data are not rest. */
+static void test_H13_started_from_a_previous_result_aligns(void **state)
+{
+    sc_config_t cfg;
+    int k, pass;
+    (void)state;
+    for (pass = 0; pass < 2; pass++) {
+        api_start();
+        assert_int_equal(sc_config_default(&cfg, SC_GRADE_CONSUMER), SC_OK);
+        for (k = SC_N_NAV; k < SC_N_STATES; k++) {
+            cfg.sigma0[k] *= (sc_real_t)0.01;
+        }
+        if (pass == 0) {
+            cfg.p0[SC_X_GYRO_BIAS] = (sc_real_t)14400.0;    /* deg/h: 4 deg/s */
+            cfg.p0[SC_X_ACC_GAMMA + 5] = (sc_real_t)1e5;  /* ppm: zz 10 % */
+        }
+        assert_int_equal(sc_config_check(&cfg), SC_OK);
+        assert_int_equal(sc_init(&A.c, &cfg), SC_OK);
+        A.th[0] = 6981;                    /* 4 deg/s */
+        A.dv[2] = (int32_t)(98155 * 1.10); /* 10 % scale error */
+        for (k = 0; k < 700; k++) {        /* 7 s, alignment 5 s */
+            A.t += 10000;
+            A.seq++;
+            assert_int_equal(api_push(A.t, A.seq, A.th, A.dv, 0u), SC_OK);
+        }
+        assert_int_equal(sc_inspect(&A.c)->phase, pass == 0 ? SC_PHASE_RUNNING : SC_PHASE_WAIT_STATIC);
+    }
+}
+
 /* 15 s at rest, a turn about x of `angle` rad in `turn_s` seconds, with a
  * hand's profile (minimum jerk: the rate never steady) or a table's
  * (constant rate), then 15 s at rest. Returns counters.moving; the
@@ -1189,6 +1222,7 @@ int main(void)
         cmocka_unit_test(test_H10_consumer_grade_aligns_a_large_bias),
         cmocka_unit_test(test_H11_hand_motion_is_measured_at_rest_only),
         cmocka_unit_test(test_H12_steady_turn_is_measured_with_motion_hand),
+        cmocka_unit_test(test_H13_started_from_a_previous_result_aligns),
         cmocka_unit_test(test_S01_clean_short_plan_reference),
         cmocka_unit_test(test_S02_random_loss_is_bridged_and_consistent),
         cmocka_unit_test(test_S03_loss_bursts_realign_and_stay_consistent),
