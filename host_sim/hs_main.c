@@ -188,9 +188,20 @@ static int finish(hs_run_t *run, const hs_opts_t *o, hs_units_t *units, hs_intak
     return rc;
 }
 
+/* The accelerometer's groups (bias, gamma and their temperature terms):
+ * the second-order terms the filter bounds with its own covariance (the
+ * magnitude's deferral and noise, the scale products' release) are theirs.
+ * The gyro groups keep the user's sigma0 in every pass: it also scales the
+ * Earth-rate magnitude's gate, which a tighter one would close. */
+static int accelerometer_state(int k)
+{
+    return (k >= SC_X_ACC_BIAS && k < SC_X_GYRO_BIAS) || (k >= SC_X_ACC_BIAS_TC && k < SC_X_GYRO_BIAS_TC);
+}
+
 /* --passes: after pass pass_no (not the last), each configured unit's
- * estimate becomes its next pass's a priori values (the user's are kept
- * for recentre) and the pass's health is recorded. A unit whose pass
+ * estimate becomes its next pass's a priori values, its accelerometer
+ * groups' sigmas HS_PASS_SIGMA_K of the pass's (the user's prior is put
+ * back at the next pass's end: recentre) and the pass's health is recorded. A unit whose pass
  * failed (a numeric error, never aligned, nothing measured) or whose
  * estimate is not finite starts again from the user's values: the same run
  * again, its result that pass's. */
@@ -202,6 +213,7 @@ static void carry(const hs_units_t *units, hs_prior_t *tab, int *n_tab, int pass
         hs_prior_t *p = NULL;
         sc_coeffs_t co;
         sc_result_t r;
+        sc_real_t sig[SC_N_STATES];
         int usable = 1;
         for (k = 0; k < *n_tab; k++) {
             p = tab[k].unit_id == u->unit_id ? &tab[k] : p;
@@ -218,6 +230,7 @@ static void carry(const hs_units_t *units, hs_prior_t *tab, int *n_tab, int pass
             memset(p, 0, sizeof *p);
             p->unit_id = u->unit_id;
             memcpy(p->p0_user, sc_inspect(u->cal)->cfg.p0, sizeof p->p0_user);
+            memcpy(p->sigma0_user, sc_inspect(u->cal)->cfg.sigma0, sizeof p->sigma0_user);
         }
         if (p->n_done < HS_PASSES_MAX) {
             p->health[p->n_done++] = r.health;
@@ -227,8 +240,14 @@ static void carry(const hs_units_t *units, hs_prior_t *tab, int *n_tab, int pass
         }
         usable = usable && r.health != SC_HEALTH_NUMERIC_ERROR &&
                  r.health != SC_HEALTH_NOT_STARTED && r.health != SC_HEALTH_NO_MEASUREMENT;
+        usable = usable && sc_instance_sigmas(sc_inspect(u->cal), sig) == SC_OK;
         for (k = 0; k < SC_N_STATES; k++) {
+            const double s = HS_PASS_SIGMA_K * (double)sig[k];
             p->p0[k] = k < SC_N_NAV ? 0 : (usable ? co.p[k] : p->p0_user[k]);
+            p->sigma0[k] = usable && accelerometer_state(k) && sc_estimated(sc_inspect(u->cal), k) &&
+                                   s > 0 && s < (double)p->sigma0_user[k]
+                               ? (sc_real_t)s
+                               : p->sigma0_user[k];
         }
         fprintf(stderr, "host_sim: pass %d of %d: unit %d %s%s\n", pass_no, passes,
                 (int)u->unit_id, sc_health_str(r.health),
@@ -245,7 +264,7 @@ static void recentre(hs_units_t *units)
     for (i = 0; i < units->n; i++) {
         hs_unit_t *u = &units->unit[i];
         const hs_prior_t *p = hs_units_prior(units, u->unit_id);
-        if (u->configured && p != NULL && sc_recentre_prior(u->cal, p->p0_user) != SC_OK) {
+        if (u->configured && p != NULL && sc_recentre_prior(u->cal, p->p0_user, p->sigma0_user) != SC_OK) {
             fprintf(stderr, "host_sim: unit %d: the a priori values could not be restored\n",
                     (int)u->unit_id);
         }

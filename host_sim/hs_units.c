@@ -125,7 +125,9 @@ static sc_calib_t *start_calibration(const hs_units_t *t, const hs_stream_cfg_t 
         c.motion = t->motion;
     }
     if (pr != NULL) {
-        memcpy(c.p0, pr->p0, sizeof c.p0); /* --passes: linearised at the last pass's result */
+        /* --passes: linearised at the last pass's result */
+        memcpy(c.p0, pr->p0, sizeof c.p0);
+        memcpy(c.sigma0, pr->sigma0, sizeof c.sigma0);
     }
     cal = malloc(sizeof *cal);
     if (cal == NULL || sc_init(cal, &c) != SC_OK) {

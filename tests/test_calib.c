@@ -610,9 +610,25 @@ static double rc_sigma(const sc_instance_t *ci, int k)
 /* The identity sc_recentre_prior rests on, with the library's Bierman
  * update as measure() applies it (x is the part not yet applied to p, the
  * innovation about p + x): 20 scalar measurements of 8 states, run A from
- * cfg.p0 = a and recentred on b, run B from cfg.p0 = b. In this linear
- * problem p + x must agree exactly (to rounding). */
+ * cfg.p0 = a (with cfg.sigma0 = tight where tight is not NULL) and
+ * swapped to the prior (b, sigma0), run B from cfg.p0 = b. In this linear
+ * problem p + x and the covariance must agree exactly (to rounding). */
+static void check_recentre_prior_run(const double *tight);
 static void check_recentre_prior_matches_a_run_from_the_other_prior(void)
+{
+    enum { N = SC_N_STATES };
+    double tight[N];
+    int k;
+    check_recentre_prior_run(NULL);
+    for (k = 0; k < N; k++) {
+        /* a pass from a previous estimate: some sigmas 0.3 of the user's,
+         * one larger, a nav state's too (not swapped: kept as it is) */
+        tight[k] = k == SC_X_GYRO_BIAS + 2 ? 1.5 : (k % 3 == 0 ? 0.3 : 1.0);
+    }
+    check_recentre_prior_run(tight);
+}
+
+static void check_recentre_prior_run(const double *tight)
 {
     enum { N = SC_N_STATES, M = 20, NS = 8 };
     static sc_calib_t ca, cb;
@@ -623,8 +639,8 @@ static void check_recentre_prior_matches_a_run_from_the_other_prior(void)
     const double sr = 1.5; /* measurement noise sigma, normalised units */
     sc_config_t cfg;
     sc_instance_t *ia, *ib;
-    sc_real_t a[N], b[N], h[N];
-    double xt[N], z[M], worst = 0.0, naive = 0.0;
+    sc_real_t a[N], b[N], h[N], s_user[N], va[N], vb[N];
+    double xt[N], z[M], worst = 0.0, worst_v = 0.0, naive = 0.0;
     int j, k, q;
     sc_config_default(&cfg, SC_GRADE_MEMS);
     memcpy(a, cfg.p0, sizeof a);
@@ -647,10 +663,14 @@ static void check_recentre_prior_matches_a_run_from_the_other_prior(void)
         }
         z[j] = v + sr * rc_pattern(j, 5000);
     }
-    memcpy(cfg.p0, a, sizeof a);
-    assert_int_equal(sc_init(&ca, &cfg), SC_OK);
     memcpy(cfg.p0, b, sizeof b);
     assert_int_equal(sc_init(&cb, &cfg), SC_OK);
+    memcpy(s_user, cfg.sigma0, sizeof s_user);
+    for (k = 0; tight != NULL && k < N; k++) {
+        cfg.sigma0[k] = k < SC_N_NAV ? cfg.sigma0[k] : (sc_real_t)(tight[k] * (double)cfg.sigma0[k]);
+    }
+    memcpy(cfg.p0, a, sizeof a);
+    assert_int_equal(sc_init(&ca, &cfg), SC_OK);
     ia = sc_inspect_mut(&ca);
     ib = sc_inspect_mut(&cb);
     for (j = 0; j < M; j++) {
@@ -677,17 +697,23 @@ static void check_recentre_prior_matches_a_run_from_the_other_prior(void)
             naive = d / (double)cfg.sigma0[k];
         }
     }
-    assert_int_equal(sc_recentre_prior(&ca, b), SC_OK);
+    assert_int_equal(sc_recentre_prior(&ca, b, s_user), SC_OK);
+    assert_memory_equal(ia->cfg.sigma0, s_user, sizeof s_user);
+    assert_int_equal(sc_ud_variances(&ia->ud, va), SC_OK);
+    assert_int_equal(sc_ud_variances(&ib->ud, vb), SC_OK);
     for (k = 0; k < N; k++) {
         const double d = fabs(((double)ia->p[k] + (double)ia->x[k]) - ((double)ib->p[k] + (double)ib->x[k]));
+        const double dv = fabs(sqrt((double)va[k]) - sqrt((double)vb[k])) / rc_sigma(ib, k);
         if (d / rc_sigma(ia, k) > worst) {
             worst = d / rc_sigma(ia, k);
         }
+        worst_v = dv > worst_v ? dv : worst_v;
     }
-    printf("    recentred run A vs run B: max |diff|/sigma0 %.3g (tol %.0e), not recentred %.3g\n",
-           worst, tol, naive);
+    printf("    %s run A vs run B: max |diff|/sigma0 %.3g, sigmas %.3g (tol %.0e), not swapped %.3g\n",
+           tight ? "prior-swapped" : "recentred", worst, worst_v, tol, naive);
     assert_true(naive > 0.1);
     assert_true(worst <= tol);
+    assert_true(worst_v <= tol);
 }
 
 static void test_recentre_prior_against_dense_reference(void **state)
@@ -780,7 +806,7 @@ static void test_recentre_prior_against_dense_reference(void **state)
     assert_true(nav_gap > 100.0 * tol); /* a nav weight would be seen */
     memcpy(x0, c->x, sizeof x0);
     ud0 = c->ud;
-    assert_int_equal(sc_recentre_prior(&cal, p0_new), SC_OK);
+    assert_int_equal(sc_recentre_prior(&cal, p0_new, c->cfg.sigma0), SC_OK);
     for (i = 0; i < N; i++) {
         const double e = fabs(((double)c->x[i] - (double)x0[i]) - dx_ref[i]) / mag[i];
         if (e > worst) {
@@ -795,23 +821,31 @@ static void test_recentre_prior_against_dense_reference(void **state)
 
     /* 3. the same p0 again: nothing moves */
     memcpy(x1, c->x, sizeof x1);
-    assert_int_equal(sc_recentre_prior(&cal, p0_new), SC_OK);
+    assert_int_equal(sc_recentre_prior(&cal, p0_new, c->cfg.sigma0), SC_OK);
     assert_memory_equal(c->x, x1, sizeof x1);
     assert_memory_equal(c->cfg.p0, p0_new, sizeof p0_new);
 
     /* 4. bad arguments */
-    assert_int_equal(sc_recentre_prior(NULL, p0_new), SC_E_ARG);
-    assert_int_equal(sc_recentre_prior(&cal, NULL), SC_E_ARG);
+    assert_int_equal(sc_recentre_prior(NULL, p0_new, c->cfg.sigma0), SC_E_ARG);
+    assert_int_equal(sc_recentre_prior(&cal, NULL, c->cfg.sigma0), SC_E_ARG);
     memcpy(p0_bad, p0_new, sizeof p0_bad);
     p0_bad[SC_X_GYRO_BIAS] = (sc_real_t)NAN;
-    assert_int_equal(sc_recentre_prior(&cal, p0_bad), SC_E_NAN);
+    assert_int_equal(sc_recentre_prior(&cal, p0_bad, c->cfg.sigma0), SC_E_NAN);
     assert_memory_equal(c->x, x1, sizeof x1);
     assert_memory_equal(c->cfg.p0, p0_new, sizeof p0_new);
     assert_memory_equal(&c->ud, &ud0, sizeof ud0);
     memcpy(p0_bad, p0_new, sizeof p0_bad);
     p0_bad[SC_X_ATT] = (sc_real_t)NAN; /* a nav entry has no weight, but is not taken */
-    assert_int_equal(sc_recentre_prior(&cal, p0_bad), SC_E_NAN);
+    assert_int_equal(sc_recentre_prior(&cal, p0_bad, c->cfg.sigma0), SC_E_NAN);
     assert_memory_equal(c->cfg.p0, p0_new, sizeof p0_new);
+    assert_int_equal(sc_recentre_prior(&cal, p0_new, NULL), SC_E_ARG);
+    memcpy(p0_bad, c->cfg.sigma0, sizeof p0_bad);
+    p0_bad[SC_X_GYRO_THETA + 3] = (sc_real_t)NAN;
+    assert_int_equal(sc_recentre_prior(&cal, p0_new, p0_bad), SC_E_NAN);
+    p0_bad[SC_X_GYRO_THETA + 3] = SC_R(0.0); /* a zero prior sigma */
+    assert_int_equal(sc_recentre_prior(&cal, p0_new, p0_bad), SC_E_NAN);
+    assert_memory_equal(c->x, x1, sizeof x1);
+    assert_memory_equal(&c->ud, &ud0, sizeof ud0);
 
     /* 5. the linear-Gaussian identity, with Bierman updates */
     check_recentre_prior_matches_a_run_from_the_other_prior();

@@ -101,11 +101,14 @@ int sc_estimated(const sc_instance_t *c, int k);
 sc_status_t sc_instance_sigmas(const sc_instance_t *c, sc_real_t sigma[SC_N_STATES]);
 
 /* [lib/ref: verification builds only, not in the firmware library]
- * The posterior as if the a priori values had been p0 (internal units)
- * instead of cfg.p0, the variances unchanged: x += P P0^-1 (p0 - cfg.p0),
- * then cfg.p0 = p0. For a pass over a recording started from a previous
- * pass's estimate (lib/ref/sc_calib_ref.c). Errors: SC_E_ARG, and those of
- * sc_ud_to_cov; SC_E_NAN if a product is not finite (nothing changed). */
-sc_status_t sc_recentre_prior(sc_calib_t *cal, const sc_real_t p0[SC_N_STATES]);
+ * The posterior as if the prior had been N(p0, sigma0^2) (internal units)
+ * instead of N(cfg.p0, cfg.sigma0^2), the frame states' kept; then cfg.p0 =
+ * p0, cfg.sigma0 = sigma0. With sigma0 = cfg.sigma0: x += P P0^-1 (p0 -
+ * cfg.p0), the variances unchanged. For a pass over a recording started
+ * from a previous pass's estimate and sigmas (lib/ref/sc_calib_ref.c).
+ * Errors: SC_E_ARG, those of sc_ud_to_cov and sc_ud_factor; SC_E_NAN if an
+ * input or a result is not finite or the swap is singular (nothing changed). */
+sc_status_t sc_recentre_prior(sc_calib_t *cal, const sc_real_t p0[SC_N_STATES],
+                              const sc_real_t sigma0[SC_N_STATES]);
 
 #endif /* SC_INSTANCE_H */

@@ -1,29 +1,97 @@
 /*
- * sc_calib_ref.c - a calibration's posterior as if its a priori values had
- * been others: what a repeated pass over the same recording needs (host_sim
+ * sc_calib_ref.c - a calibration's posterior as if its prior had been
+ * another: what a repeated pass over the same recording needs (host_sim
  * --passes). Built into the host library and the test images, never into
  * the firmware's libselfcal.a.
  *
- * A pass started from cfg.p0 = m (a previous pass's estimate, so that every
- * linearisation is made close to the truth) has the prior N(m, P0) where
- * the user's is N(p0, P0). In the linear-Gaussian model the posterior
- * covariance P does not depend on the prior mean and the posterior mean
- * moves by P P0^-1 (p0 - m): the data's information is counted once, the
- * prior at the user's p0 (docs/MODEL-NOTES.md "Large initial errors").
+ * A pass started from cfg.p0 = m, cfg.sigma0 = s (a previous pass's
+ * estimate and a few of its sigmas, so that every linearisation, and every
+ * second-order term the filter must bound, is taken close to the truth) has
+ * the prior N(m, S), S = diag(s^2), where the user's is N(p0, S0). In the
+ * linear-Gaussian model the data's information is the posterior's less the
+ * prior's, J = P^-1 - S^-1, so the posterior under the user's prior is
+ *   P' = (J + S0^-1)^-1 = (I + P D)^-1 P,   D = S0^-1 - S^-1,
+ *   x' = x + (I + P D)^-1 P (S0^-1 (p0 - x) - S^-1 (m - x)):
+ * the data count once, the prior is the user's (docs/MODEL-NOTES.md "Large
+ * initial errors"). With s = sigma0 (D = 0) it is the recentring
+ * x' = x + P S^-1 (p0 - m), P' = P. The frame states (attitude, Earth
+ * rate) keep their prior and are not swapped.
  */
+#include <math.h>
 #include <string.h>
 #include "sc_instance.h"
 #include "sc_attr.h"
 #include "sc_math.h"
 
-SC_COLD sc_status_t sc_recentre_prior(sc_calib_t *cal, const sc_real_t p0[SC_N_STATES])
+#define N SC_N_STATES
+
+/* the prior sc_init gave state k: a held group's variance is scaled down */
+static double prior_var(const sc_instance_t *c, const sc_real_t *sigma0, int k)
 {
-    static sc_real_t P[SC_N_STATES * SC_N_STATES];
+    const double s = sc_estimated(c, k) ? (double)sigma0[k]
+                                        : (double)sigma0[k] * (double)SC_FIXED_SIGMA_SCALE;
+    return s * s;
+}
+
+/* A X = B in place for the n x n A and the n x m B (row-major), partial
+ * pivoting; 0 if A is singular. */
+static int solve(double *A, double *B, int n, int m)
+{
+    int i, j, k;
+    for (k = 0; k < n; k++) {
+        int piv = k;
+        for (i = k + 1; i < n; i++) {
+            piv = fabs(A[i * n + k]) > fabs(A[piv * n + k]) ? i : piv;
+        }
+        if (!(fabs(A[piv * n + k]) > 0.0)) {
+            return 0;
+        }
+        if (piv != k) {
+            for (j = 0; j < n; j++) {
+                const double t = A[k * n + j];
+                A[k * n + j] = A[piv * n + j];
+                A[piv * n + j] = t;
+            }
+            for (j = 0; j < m; j++) {
+                const double t = B[k * m + j];
+                B[k * m + j] = B[piv * m + j];
+                B[piv * m + j] = t;
+            }
+        }
+        for (i = k + 1; i < n; i++) {
+            const double f = A[i * n + k] / A[k * n + k];
+            for (j = k; j < n; j++) {
+                A[i * n + j] -= f * A[k * n + j];
+            }
+            for (j = 0; j < m; j++) {
+                B[i * m + j] -= f * B[k * m + j];
+            }
+        }
+    }
+    for (k = n - 1; k >= 0; k--) {
+        for (j = 0; j < m; j++) {
+            double s = B[k * m + j];
+            for (i = k + 1; i < n; i++) {
+                s -= A[k * n + i] * B[i * m + j];
+            }
+            B[k * m + j] = s / A[k * n + k];
+        }
+    }
+    return 1;
+}
+
+SC_COLD sc_status_t sc_recentre_prior(sc_calib_t *cal, const sc_real_t p0[SC_N_STATES],
+                                      const sc_real_t sigma0[SC_N_STATES])
+{
+    /* host only: not reentrant */
+    static sc_real_t P[N * N];
+    static double M[N * N], B[N * (N + 1)];
     sc_instance_t *c;
-    sc_real_t w[SC_N_STATES], dx[SC_N_STATES];
+    double w[N], d[N];
+    sc_real_t xn[N];
     sc_status_t st;
-    int i, k;
-    if (cal == NULL || p0 == NULL) {
+    int i, k, swap = 0;
+    if (cal == NULL || p0 == NULL || sigma0 == NULL) {
         return SC_E_ARG;
     }
     c = sc_inspect_mut(cal);
@@ -31,28 +99,59 @@ SC_COLD sc_status_t sc_recentre_prior(sc_calib_t *cal, const sc_real_t p0[SC_N_S
     if (st != SC_OK) {
         return st;
     }
-    for (k = 0; k < SC_N_STATES; k++) {
-        /* P0 as sc_init set it: a held group's variance is scaled down */
-        const sc_real_t s = sc_estimated(c, k) ? c->cfg.sigma0[k]
-                                               : c->cfg.sigma0[k] * SC_FIXED_SIGMA_SCALE;
-        w[k] = k < SC_N_NAV ? SC_R(0.0) : (p0[k] - c->cfg.p0[k]) / (s * s);
-        if (!sc_isfinite(w[k]) || !sc_isfinite(p0[k])) {
+    for (k = 0; k < N; k++) {
+        const double vm = prior_var(c, c->cfg.sigma0, k), vu = prior_var(c, sigma0, k);
+        const double est = (double)c->p[k] + (double)c->x[k];
+        if (!isfinite((double)p0[k]) || !isfinite((double)sigma0[k]) || !(vu > 0.0)) {
             return SC_E_NAN;
         }
-    }
-    for (i = 0; i < SC_N_STATES; i++) {
-        sc_real_t a = SC_R(0.0);
-        for (k = 0; k < SC_N_STATES; k++) {
-            a += P[i * SC_N_STATES + k] * w[k];
+        if (k < SC_N_NAV) {
+            w[k] = 0.0;
+            d[k] = 0.0;
+        } else {
+            w[k] = ((double)p0[k] - est) / vu - ((double)c->cfg.p0[k] - est) / vm;
+            d[k] = 1.0 / vu - 1.0 / vm;
         }
-        if (!sc_isfinite(a)) {
+        swap = swap || d[k] != 0.0;
+    }
+    /* M = I + P D; B = [P w | P] */
+    for (i = 0; i < N; i++) {
+        double a = 0.0;
+        for (k = 0; k < N; k++) {
+            const double pik = (double)P[i * N + k];
+            M[i * N + k] = (i == k ? 1.0 : 0.0) + pik * d[k];
+            a += pik * w[k];
+            B[i * (N + 1) + 1 + k] = pik;
+        }
+        B[i * (N + 1)] = a;
+    }
+    if (!solve(M, B, N, N + 1)) {
+        return SC_E_NAN;
+    }
+    for (i = 0; i < N; i++) {
+        const double xi = (double)c->x[i] + B[i * (N + 1)];
+        if (!isfinite(xi)) {
             return SC_E_NAN;
         }
-        dx[i] = a;
+        xn[i] = (sc_real_t)xi;
+        for (k = 0; k < N; k++) {
+            /* symmetric: the mean of the two triangles */
+            const double v = 0.5 * (B[i * (N + 1) + 1 + k] + B[k * (N + 1) + 1 + i]);
+            if (!isfinite(v)) {
+                return SC_E_NAN;
+            }
+            P[i * N + k] = (sc_real_t)v;
+        }
     }
-    for (i = 0; i < SC_N_STATES; i++) {
-        c->x[i] += dx[i];
+    if (swap) {
+        st = sc_ud_factor(&c->ud, N, P);
+        if (st != SC_OK) {
+            return st;
+        }
     }
-    (void)memcpy(c->cfg.p0, p0, sizeof c->cfg.p0);
+    (void)memcpy(c->x, xn, sizeof c->x);
+    /* memmove: the caller may pass the instance's own arrays */
+    (void)memmove(c->cfg.p0, p0, sizeof c->cfg.p0);
+    (void)memmove(c->cfg.sigma0, sigma0, sizeof c->cfg.sigma0);
     return SC_OK;
 }

@@ -235,14 +235,20 @@ static void test_lsb_10_percent_two_passes(void **state)
     assert_string_equal(health, "ok");
 }
 
-/* Where one pass is already linear (mems, the table plan), a second pass
- * recentred on the user's a priori values repeats it: every estimate
- * within 0.5 sigma of the first pass's, every sigma within 1 %. */
-static void test_second_pass_repeats_a_linear_first(void **state)
+/* Where one pass is already linear (mems, the paper's table plan), a
+ * second pass, started from the first's estimate with three of its sigmas
+ * for the accelerometer's groups and put back on the user's prior at its
+ * end, moves no estimate by more than 1.5 of the first pass's sigmas and
+ * grows no sigma by more than 1 %; it stays consistent; and where the
+ * first pass deferred the magnitude (its second-order term bounded by the
+ * a priori accelerometer covariance) the second uses it: some accelerometer
+ * sigmas shrink to under half, their errors with them. */
+static void test_second_pass_of_a_linear_first(void **state)
 {
     char log[512], o1[600], o2[600];
     ht_result_t a, b;
-    int i;
+    double move = 0.0, grow = 0.0, shrink = 1.0, ss1 = 0.0, ss2 = 0.0;
+    int i, n = 0;
     (void)state;
     snprintf(log, sizeof log, "%s", ht_path("lin.lcmlog"));
     snprintf(o1, sizeof o1, "%s.1.json", log);
@@ -259,22 +265,39 @@ static void test_second_pass_repeats_a_linear_first(void **state)
     assert_int_equal(a.unit[0].n, b.unit[0].n);
     for (i = 0; i < a.unit[0].n; i++) {
         const ht_param_t *p = &a.unit[0].p[i], *q = &b.unit[0].p[i];
-        const double d = fabs(q->estimate - p->estimate) / p->sigma;
-        if (!(d <= 0.5 && fabs(q->sigma / p->sigma - 1.0) <= 0.01)) {
-            printf("    %s: pass 2 - pass 1 = %.3f sigma, sigma ratio %.4f\n", p->name, d,
-                   q->sigma / p->sigma);
+        const double d = fabs(q->estimate - p->estimate) / p->sigma, r = q->sigma / p->sigma;
+        assert_string_equal(p->name, q->name);
+        move = d > move ? d : move;
+        grow = r > grow ? r : grow;
+        if (r < shrink && strncmp(p->name, "acc.", 4) == 0) {
+            shrink = r;
         }
-        assert_true(d <= 0.5);
-        assert_true(fabs(q->sigma / p->sigma - 1.0) <= 0.01);
+        if (p->has_truth) {
+            /* both passes' errors in the first pass's sigmas */
+            ss1 += (p->estimate - p->truth) * (p->estimate - p->truth) / (p->sigma * p->sigma);
+            ss2 += (q->estimate - q->truth) * (q->estimate - q->truth) / (p->sigma * p->sigma);
+            n++;
+        }
     }
-    assert_int_equal(ht_sh("grep -q '\"pass_health\": \\[\"[a-z_]*\", \"ok\"\\]' %s", o2), 0);
-    /* the largest change from pass 1, in sigmas: what a linear first pass leaves */
-    printf("    pass_change %s %.3f sigma\n", hj_str(hj_get(b.unit[0].json, "pass_change"), "parameter"),
-           hj_num(hj_get(b.unit[0].json, "pass_change"), "sigmas", -1));
-    assert_true(hj_num(hj_get(b.unit[0].json, "pass_change"), "sigmas", -1) >= 0.0);
-    assert_true(hj_num(hj_get(b.unit[0].json, "pass_change"), "sigmas", -1) <= 0.5);
+    printf("    pass 2 vs pass 1: largest move %.2f sigma1, sigma ratio max %.3f, smallest "
+           "accelerometer one %.3f; RMS error in sigma1 %.2f -> %.2f over %d\n",
+           move, grow, shrink, sqrt(ss1 / n), sqrt(ss2 / n), n);
+    assert_true(n >= 30);
+    assert_true(move <= 1.5);
+    assert_true(grow <= 1.01);
+    assert_true(shrink < 0.5);
+    assert_true(sqrt(ss2 / n) <= sqrt(ss1 / n));
     ht_free_result(&a);
     ht_free_result(&b);
+    {
+        char health[64];
+        double rms;
+        assert_true(calibrate("lin2.lcmlog", "--seed 3", "mems", "--passes 2", &rms, health,
+                              sizeof health) < 4.0);
+        assert_true(rms >= 0.7 && rms <= 1.3);
+        assert_string_equal(health, "ok");
+    }
+    assert_int_equal(ht_sh("grep -q '\"pass_health\": \\[\"[a-z_]*\", \"ok\"\\]' %s", o2), 0);
 }
 
 /* --passes: a whole number in [1, 5], for --log alone. */
@@ -335,7 +358,7 @@ int main(void)
         cmocka_unit_test(test_mems_hand_sessions_are_consistent),
         cmocka_unit_test(test_consumer_hand_sessions_two_passes),
         cmocka_unit_test(test_lsb_10_percent_two_passes),
-        cmocka_unit_test(test_second_pass_repeats_a_linear_first),
+        cmocka_unit_test(test_second_pass_of_a_linear_first),
         cmocka_unit_test(test_passes_refused),
         cmocka_unit_test(test_hand_options_out_of_range),
     };
