@@ -188,19 +188,20 @@ static int finish(hs_run_t *run, const hs_opts_t *o, hs_units_t *units, hs_intak
     return rc;
 }
 
-/* The accelerometer's groups (bias, gamma and their temperature terms):
- * the second-order terms the filter bounds with its own covariance (the
- * magnitude's deferral and noise, the scale products' release) are theirs.
- * The gyro groups keep the user's sigma0 in every pass: it also scales the
- * Earth-rate magnitude's gate, which a tighter one would close. */
-static int accelerometer_state(int k)
+/* The states whose sigmas a pass takes from the previous one: every
+ * calibration state but the gyro biases. The filter bounds its second-order
+ * terms (the magnitude's deferral and noise, the scale products' release)
+ * with its own covariance, which should follow the linearisation point; the
+ * gyro biases keep the user's sigma0 in every pass, because it also scales
+ * the Earth-rate magnitude's gate, which a tighter one would close. */
+static int carried_state(int k)
 {
-    return (k >= SC_X_ACC_BIAS && k < SC_X_GYRO_BIAS) || (k >= SC_X_ACC_BIAS_TC && k < SC_X_GYRO_BIAS_TC);
+    return k >= SC_N_NAV && !(k >= SC_X_GYRO_BIAS && k < SC_X_GYRO_BIAS + 3);
 }
 
 /* --passes: after pass pass_no (not the last), each configured unit's
- * estimate becomes its next pass's a priori values, its accelerometer
- * groups' sigmas HS_PASS_SIGMA_K of the pass's (the user's prior is put
+ * estimate becomes its next pass's a priori values, its sigmas (but the
+ * gyro biases': carried_state) HS_PASS_SIGMA_K of the pass's (the user's prior is put
  * back at the next pass's end: recentre) and the pass's health is recorded. A unit whose pass
  * failed (a numeric error, never aligned, nothing measured) or whose
  * estimate is not finite starts again from the user's values: the same run
@@ -244,7 +245,7 @@ static void carry(const hs_units_t *units, hs_prior_t *tab, int *n_tab, int pass
         for (k = 0; k < SC_N_STATES; k++) {
             const double s = HS_PASS_SIGMA_K * (double)sig[k];
             p->p0[k] = k < SC_N_NAV ? 0 : (usable ? co.p[k] : p->p0_user[k]);
-            p->sigma0[k] = usable && accelerometer_state(k) && sc_estimated(sc_inspect(u->cal), k) &&
+            p->sigma0[k] = usable && carried_state(k) && sc_estimated(sc_inspect(u->cal), k) &&
                                    s > 0 && s < (double)p->sigma0_user[k]
                                ? (sc_real_t)s
                                : p->sigma0_user[k];

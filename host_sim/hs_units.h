@@ -76,16 +76,16 @@ typedef struct {
 /* host_sim --passes: what one unit_id carries from pass to pass. */
 #define HS_PASSES_MAX 5
 /* a pass after the first starts from the previous estimate, with this many
- * of its sigmas for the accelerometer's groups (the user's prior is put
- * back at its end) */
+ * of its sigmas (but for the gyro biases; the user's prior is put back at
+ * its end) */
 #define HS_PASS_SIGMA_K 3.0
 typedef struct {
     int32_t unit_id;
     sc_real_t p0[SC_N_STATES];      /* the next pass's a priori values (cfg.p0, internal
                                        units): the previous pass's estimate */
-    sc_real_t sigma0[SC_N_STATES];  /* its a priori sigmas (cfg.sigma0): for the
-                                       accelerometer's groups HS_PASS_SIGMA_K of the
-                                       previous pass's (at most the user's), else the user's */
+    sc_real_t sigma0[SC_N_STATES];  /* its a priori sigmas (cfg.sigma0): HS_PASS_SIGMA_K of
+                                       the previous pass's (at most the user's); the
+                                       frame states' and the gyro biases' the user's */
     sc_real_t p0_user[SC_N_STATES]; /* the user's, from the first pass's configuration */
     sc_real_t sigma0_user[SC_N_STATES];
     int n_done;                     /* passes done */

@@ -237,7 +237,7 @@ static void test_lsb_10_percent_two_passes(void **state)
 
 /* Where one pass is already linear (mems, the paper's table plan), a
  * second pass, started from the first's estimate with three of its sigmas
- * for the accelerometer's groups and put back on the user's prior at its
+ * (the gyro biases' the user's) and put back on the user's prior at its
  * end, moves no estimate by more than 1.5 of the first pass's sigmas and
  * grows no sigma by more than 1 %; it stays consistent; and where the
  * first pass deferred the magnitude (its second-order term bounded by the

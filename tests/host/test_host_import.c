@@ -1031,8 +1031,9 @@ static void test_ferraris_fixture(void **state)
 /* The Ferraris recording through host_sim --grade consumer --motion hand,
  * beside imucal's calibration of it (fixture peer_selfcal.tsv: value and the
  * peer's uncertainty per parameter). Issue 14 asks for all 21 within 3
- * combined sigmas; this guards what holds now, health ok and at least 19
- * (acc.gamma.yx and acc.gamma.zy are the two outside: docs/FERRARIS.md). */
+ * combined sigmas; health ok and all but acc.gamma.yx and acc.gamma.zy are,
+ * and those two are where the recording's own checks reject the peer
+ * (test_ferraris_checks_without_a_filter, docs/FERRARIS.md). */
 static void test_ferraris_beside_imucal(void **state)
 {
     KEEP(out, "ferraris-hand.lcmlog");
@@ -1066,6 +1067,7 @@ static void test_ferraris_beside_imucal(void **state)
                 if (fabs(z) > 3.0) {
                     printf("    %-14s selfcal %.6g, imucal %.6g: %+.2f combined sigmas\n", name,
                            p->estimate, v, z);
+                    assert_true(strcmp(name, "acc.gamma.yx") == 0 || strcmp(name, "acc.gamma.zy") == 0);
                 }
             }
         }
@@ -1108,8 +1110,73 @@ static void test_ferraris_beside_imucal(void **state)
                sn, sp, ss);
         assert_true(sn > 20.0);
         assert_true(sp >= 0.0 && sp < 0.5);
-        assert_true(ss >= 0.0);
+        assert_true(ss >= 0.0 && ss < 0.5);
+        /* and selfcal within 3 combined sigmas of a batch fit of the same
+         * checks (rest_fit), on all 21 */
+        assert_int_equal(ht_sh("%s %s 102.4 >%s", HOST_BIN_DIR "/rest_fit", FERRARIS,
+                               ht_path("rest_fit.tsv")),
+                         0);
+        assert_int_equal(ht_sh("bash %s/compare_peer.sh %s %s rest_fit >%s", IMP_TOOLS_DIR,
+                               ht_path("ferraris-hand.json"), ht_path("rest_fit.tsv"),
+                               ht_path("vs_fit.md")),
+                         0);
     }
+}
+
+/* rest_fit on the recording beside imucal's calibration, and the
+ * gyro-carried links with the peer's accelerometer values held: the
+ * evidence docs/FERRARIS.md gives for acc.gamma.yx and zy. The batch fit
+ * is within 3 combined sigmas of the peer on all 21; held at the peer's
+ * nine, the links stay at least 1.4 times the all-free fit's, freeing the
+ * three misalignments brings them within 10 % of it, freeing the scale
+ * factors does not. */
+static double links_rms(const char *extra)
+{
+    char line[512];
+    double v = -1.0;
+    FILE *f;
+    assert_int_equal(ht_sh("%s %s 102.4 --gravity 9.81 %s >%s", HOST_BIN_DIR "/rest_fit", FERRARIS,
+                           extra, ht_path("rf.tsv")),
+                     0);
+    f = fopen(ht_path("rf.tsv"), "r");
+    assert_non_null(f);
+    while (fgets(line, sizeof line, f) != NULL) {
+        (void)sscanf(line, "# links RMS %lf deg", &v);
+    }
+    fclose(f);
+    printf("    rest_fit %s: links RMS %.3f deg\n", extra[0] ? extra : "(all 21)", v);
+    assert_true(v > 0.0);
+    return v;
+}
+
+static void test_ferraris_checks_without_a_filter(void **state)
+{
+    const char *hold = "--hold-acc " IMP_FIXTURE_DIR "/peer_selfcal.tsv";
+    char a[512];
+    double all, held, mis, scale;
+    (void)state;
+    assert_int_equal(ht_sh("%s %s 102.4 >%s", HOST_BIN_DIR "/rest_fit", FERRARIS, ht_path("fit.tsv")), 0);
+    assert_int_equal(ht_sh("bash %s/compare_peer.sh %s %s >%s", IMP_TOOLS_DIR, ht_path("fit.tsv"),
+                           IMP_FIXTURE_DIR "/peer_selfcal.tsv", ht_path("fit_vs_peer.md")),
+                     0);
+    all = links_rms("");
+    held = links_rms(hold);
+    snprintf(a, sizeof a, "%s --free acc.gamma.yx,acc.gamma.zx,acc.gamma.zy", hold);
+    mis = links_rms(a);
+    snprintf(a, sizeof a, "%s --free acc.gamma.xx,acc.gamma.yy,acc.gamma.zz", hold);
+    scale = links_rms(a);
+    assert_true(held >= 1.4 * all);
+    assert_true(mis <= 1.1 * all);
+    assert_true(scale >= 1.4 * all);
+    /* bad use: 2, a message */
+    assert_int_equal(ht_sh("%s %s 102.4 --free acc.gamma.yx 2>/dev/null", HOST_BIN_DIR "/rest_fit",
+                           FERRARIS),
+                     2);
+    assert_int_equal(ht_sh("%s %s 102.4 %s --free gyro.bias.x 2>/dev/null", HOST_BIN_DIR "/rest_fit",
+                           FERRARIS, hold),
+                     2);
+    assert_int_equal(ht_sh("%s %s 0 2>/dev/null", HOST_BIN_DIR "/rest_fit", FERRARIS), 2);
+    assert_int_equal(ht_sh("%s /nonexistent.csv 102.4 2>/dev/null", HOST_BIN_DIR "/rest_fit"), 2);
 }
 
 int main(void)
@@ -1130,6 +1197,7 @@ int main(void)
         cmocka_unit_test(test_bounded_input),
         cmocka_unit_test(test_ferraris_fixture),
         cmocka_unit_test(test_ferraris_beside_imucal),
+        cmocka_unit_test(test_ferraris_checks_without_a_filter),
     };
     return cmocka_run_group_tests_name("host: sc_import, a recording -> an LCM log", tests, NULL,
                                        NULL);

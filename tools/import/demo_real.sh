@@ -42,8 +42,33 @@ echo "== started from the peer's calibration (p0 = peer): $(tail -1 "$out/peer_p
 bash "$here/rest_consistency.sh" "$fix/example_ferraris_session.csv" 102.4 none=none \
     imucal="$fix/peer_selfcal.tsv" selfcal="$out/ferraris.json" selfcal1="$out/ferraris-1pass.json" \
     >"$out/consistency.txt"
+# a third calibration of the same data, without a filter (tools/import/rest_fit.c:
+# batch least squares on |f| at the rests and the rest-to-rest links)
+fcsv=$fix/example_ferraris_session.csv
+"$bin/rest_fit" "$fcsv" 102.4 >"$out/rest_fit.tsv"
+bash "$here/compare_peer.sh" "$out/ferraris.json" "$out/rest_fit.tsv" rest_fit >"$out/selfcal_vs_fit.md" || true
+bash "$here/compare_peer.sh" "$out/rest_fit.tsv" "$fix/peer_selfcal.tsv" >"$out/fit_vs_peer.md" || true
+bash "$here/rest_consistency.sh" "$fcsv" 102.4 rest_fit="$out/rest_fit.tsv" >>"$out/consistency.txt"
+# which of the peer's accelerometer values the links reject: its nine held (at
+# its own gravity, imucal's 9.81), the gyro fitted; then three of them freed
+{
+    for free in "" acc.gamma.yx,acc.gamma.zx,acc.gamma.zy acc.gamma.xx,acc.gamma.yy,acc.gamma.zz \
+                acc.bias.x,acc.bias.y,acc.bias.z; do
+        "$bin/rest_fit" "$fcsv" 102.4 --gravity 9.81 --hold-acc "$fix/peer_selfcal.tsv" \
+            ${free:+--free $free} | awk -v f="${free:-none}" '
+            /^# links RMS/ {l = $4}
+            /spread \(std\)/ {for (i = 1; i <= NF; i++) if ($i == "(std)") s = $(i + 1)}
+            END {printf "peer'"'"'s accelerometer held, freed: %-44s links RMS %s deg, |f| spread %s mg\n", f, l, s}'
+    done
+    "$bin/rest_fit" "$fcsv" 102.4 --gravity 9.81 | awk '
+        /^# links RMS/ {l = $4}
+        /spread \(std\)/ {for (i = 1; i <= NF; i++) if ($i == "(std)") s = $(i + 1)}
+        END {printf "all 21 fitted:                                                 links RMS %s deg, |f| spread %s mg\n", l, s}'
+} >"$out/held.txt"
 echo "== rest to rest: gyro-predicted vs measured gravity; |f| at the rests (tools/import/rest_consistency.sh):"
 sed 's/^/   /' "$out/consistency.txt"
+echo "== rest_fit (a batch fit of the same checks, no filter): selfcal beside it: $(tail -1 "$out/selfcal_vs_fit.md"); it beside the peer: $(tail -1 "$out/fit_vs_peer.md")"
+sed 's/^/   /' "$out/held.txt"
 # the same kind of session simulated, where the truth is known (sc_gen's
 # Ferraris-like hand plan, consumer grade): how far selfcal's estimates of
 # the two accelerometer misalignments are from it, in its own sigmas
@@ -89,10 +114,34 @@ if [ -n "${FERRARIS_PAGE:-}" ]; then
         echo "these 5 to 15 s). |f|: the accelerometers alone, every rest sees the same"
         echo "gravity, so the calibrated |f| should be the same at every rest (noise: well"
         echo "under 0.1 mg for rests of seconds). \`selfcal\` is the two-pass result above,"
-        echo "\`selfcal1\` one pass."
+        echo "\`selfcal1\` one pass, \`rest_fit\` the batch fit below."
         echo
         echo '```'
         cat "$out/consistency.txt"
+        echo '```'
+        echo
+        echo "## A third calibration: the same checks fitted, no filter"
+        echo
+        echo "\`rest_fit\` (tools/import/rest_fit.c, \`make host\`) fits the 21 parameters to"
+        echo "the two checks above by Gauss-Newton: |f| against gravity at every rest"
+        echo "(weight 0.1 mg) and the gravity direction carried by the gyros between"
+        echo "consecutive rests (weight 0.1 deg), with selfcal's consumer prior. No filter,"
+        echo "no section list, no motion model: what the rests and links alone say. Its"
+        echo "sigmas are scaled by the root of its reduced chi-square (the links leave about"
+        echo "0.2 deg where the noise predicts 0.03). selfcal beside it:"
+        echo
+        cat "$out/selfcal_vs_fit.md"
+        echo
+        echo "It beside the peer:"
+        echo
+        cat "$out/fit_vs_peer.md"
+        echo
+        echo "Which of the peer's accelerometer values the links reject: the peer's nine"
+        echo "held (at its own gravity, imucal's 9.81 m/s^2) and the best gyro calibration"
+        echo "fitted, then three of the nine freed as well:"
+        echo
+        echo '```'
+        cat "$out/held.txt"
         echo '```'
         echo
         echo "A simulated session of the same kind, where the truth is known (\`sc_gen"
@@ -106,22 +155,31 @@ if [ -n "${FERRARIS_PAGE:-}" ]; then
         cat "$out/sim-lines.txt"
         echo '```'
         echo
-        echo "What the checks say. On |f| the peer's accelerometer calibration is the"
-        echo "consistent one: its spread over the 13 rests is a fraction of a mg, selfcal's"
-        echo "several mg, almost all of it at the two faces held once (rest 3, x down; rest"
-        echo "5, y down), where selfcal's |f| is about 10 mg off. selfcal never used the"
-        echo "magnitude there: at a pose held before the horizontal accelerometer errors are"
-        echo "known, the magnitude's second-order term is too large and the component is"
-        echo "deferred (MODEL-NOTES \"Magnitude deferral\"), and those faces do not come back."
-        echo "The gyro-carried attitude between the rests then decides the accelerometer"
-        echo "errors across x and y, and on this recording it is not good to the mrad: with the"
-        echo "peer's accelerometer calibration held, selfcal's best gyro calibration still"
-        echo "leaves 0.75 deg RMS from rest to rest. So on acc.gamma.yx and zy (and the x and y"
-        echo "biases, which pass only because of the peer's 5 mg uncertainty) the evidence"
-        echo "favours the peer, not selfcal. The rest-to-rest check, which selfcal wins, is the"
-        echo "link selfcal fits, not an independent judge."
+        echo "## What the checks say"
+        echo
+        echo "Three calibrations of one recording: imucal's (from the six faces, which it"
+        echo "takes to be exactly square to each other, and the three turns, which it takes"
+        echo "to be exactly 360 deg), selfcal's (a filter, no segments) and rest_fit's (the"
+        echo "rests and links fitted in one batch). On the accelerometers' scale factors and"
+        echo "biases all three agree, and selfcal's |f| spread over the rests is close to"
+        echo "the peer's: the second pass uses the magnitude at the faces held once, which"
+        echo "one pass defers (MODEL-NOTES \"Large initial errors\"). selfcal and rest_fit"
+        echo "agree on every parameter. The peer and selfcal differ on acc.gamma.yx and"
+        echo "acc.gamma.zy by about 3 combined sigmas. The rests are all faces, where |f|"
+        echo "hardly sees a misalignment; the misalignments are decided by the gravity"
+        echo "direction the gyros carry from one face to the next. Held at the peer's"
+        echo "accelerometer values, no gyro calibration brings those links down to where"
+        echo "the all-free fit has them; freeing the peer's three misalignments alone does,"
+        echo "freeing its scale factors or its biases does not. The links reject the peer's"
+        echo "misalignments, which its method takes from the squareness of faces a hand"
+        echo "held: on these two the evidence is against the peer's 0.3 % uncertainty, not"
+        echo "against selfcal."
     } >"$FERRARIS_PAGE"
     echo "== wrote $FERRARIS_PAGE"
 fi
-[ $st -eq 0 ] && echo "== acceptance (issue 14): met" || echo "== acceptance (issue 14): not met (see the table)"
+if [ $st -eq 0 ]; then
+    echo "== acceptance (issue 14): met"
+else
+    echo "== acceptance (issue 14): not met: $(tail -1 "$out/peer.md"); outside:$(grep -o '^| [a-z_.]* |[^*]*\*\*out' "$out/peer.md" | awk '{printf " %s", $2}') (rest_fit above: the evidence on those)"
+fi
 echo "== $(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN {printf "%.2f", b - a}') s end to end; files in $out"

@@ -9,20 +9,26 @@
 #   make ferraris-page  the same, and writes that table to docs/FERRARIS.md
 #   make hand-report    --motion hand on simulated hand sessions, re-mount plans and the recording
 
-IMP_OBJ := $(patsubst tools/import/%.c,$(HOST_B)/imp/%.o,$(wildcard tools/import/*.c))
+IMP_OBJ := $(patsubst tools/import/%.c,$(HOST_B)/imp/%.o,$(filter-out tools/import/rest_fit.c,$(wildcard tools/import/*.c)))
 IMP_LIB_OBJ := $(filter-out $(HOST_B)/imp/imp_main.o,$(IMP_OBJ))
 SC_IMPORT := $(HOST_B)/sc_import
+# rest_fit: the filter-free batch cross-check of a recording (docs/FERRARIS.md);
+# no library, no LCM
+REST_FIT := $(HOST_B)/rest_fit
 IMP_FIXTURE := tests/fixtures/imucal-ferraris
 
 .PHONY: demo-real ferraris-page hand-report
 
-host: $(SC_IMPORT)
+host: $(SC_IMPORT) $(REST_FIT)
 
 $(HOST_B)/imp/%.o: tools/import/%.c $(LCMGEN_DIR)/.stamp | $(HOST_B)/imp
 	$(CC) $(HOST_CPPFLAGS) -Itools/import $(HOST_CFLAGS) $(CFLAGS_COMMON) -c $< -o $@
 
 $(SC_IMPORT): $(IMP_OBJ) $(PORT_HOST_OBJ) $(LCMGEN_OBJ) $(LIB_A)
 	$(CC) $^ $(LDFLAGS_COMMON) $(HOST_LIBS) -o $@
+
+$(REST_FIT): $(HOST_B)/imp/rest_fit.o
+	$(CC) $^ $(LDFLAGS_COMMON) -lm -o $@
 
 $(HOST_B)/imp:
 	mkdir -p $@
@@ -34,7 +40,7 @@ $(HOST_B)/tests/test_host_import.o: HOST_TEST_CPPFLAGS += -Itools/import \
     -DIMP_FIXTURE_DIR=\"$(CURDIR)/$(IMP_FIXTURE)\" -DIMP_TOOLS_DIR=\"$(CURDIR)/tools/import\"
 $(HOST_B)/tests/test_host_import: $(HOST_B)/tests/test_host_import.o $(HT_SUPPORT_OBJ) \
                                   $(IMP_LIB_OBJ) $(PORT_HOST_OBJ) $(LCMGEN_OBJ) $(LIB_A) \
-                                  | $(SC_IMPORT) $(HOST_SIM)
+                                  | $(SC_IMPORT) $(HOST_SIM) $(REST_FIT)
 	$(CC) $(filter %.o %.a,$^) $(LDFLAGS_COMMON) -lcmocka $(HOST_LIBS) -o $@
 
 EXTRA_TEST_BIN += $(HOST_B)/tests/test_host_import
