@@ -201,11 +201,12 @@ static int carried_state(int k)
 
 /* --passes: after pass pass_no (not the last), each configured unit's
  * estimate becomes its next pass's a priori values, its sigmas (but the
- * gyro biases': carried_state) HS_PASS_SIGMA_K of the pass's (the user's prior is put
- * back at the next pass's end: recentre) and the pass's health is recorded. A unit whose pass
- * failed (a numeric error, never aligned, nothing measured) or whose
- * estimate is not finite starts again from the user's values: the same run
- * again, its result that pass's. */
+ * gyro biases': carried_state) HS_PASS_SIGMA_K of the pass's (the user's
+ * prior is put back at the next pass's end: recentre) and the pass's
+ * health is recorded. A unit whose pass failed (a numeric error, never
+ * aligned, nothing measured), whose estimate is not finite or would not be
+ * accepted as a priori values (sc_config_check) starts again from the
+ * user's values: the same run again, its result that pass's. */
 static void carry(const hs_units_t *units, hs_prior_t *tab, int *n_tab, int pass_no, int passes)
 {
     int i, k;
@@ -249,6 +250,19 @@ static void carry(const hs_units_t *units, hs_prior_t *tab, int *n_tab, int pass
                                    s > 0 && s < (double)p->sigma0_user[k]
                                ? (sc_real_t)s
                                : p->sigma0_user[k];
+        }
+        if (usable) {
+            /* an estimate the library would refuse as a priori values (a
+             * diverged pass: scale errors near -100 %, values out of range,
+             * sigmas below the minimum) is no starting point either */
+            sc_config_t next = sc_inspect(u->cal)->cfg;
+            memcpy(next.p0, p->p0, sizeof next.p0);
+            memcpy(next.sigma0, p->sigma0, sizeof next.sigma0);
+            if (sc_config_check(&next) != SC_OK) {
+                usable = 0;
+                memcpy(p->p0, p->p0_user, sizeof p->p0);
+                memcpy(p->sigma0, p->sigma0_user, sizeof p->sigma0);
+            }
         }
         fprintf(stderr, "host_sim: pass %d of %d: unit %d %s%s\n", pass_no, passes,
                 (int)u->unit_id, sc_health_str(r.health),

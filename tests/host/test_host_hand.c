@@ -209,30 +209,68 @@ static void test_consumer_hand_sessions_two_passes(void **state)
     assert_true(rms >= 0.7 && rms <= 1.3);
 }
 
-/* Nominal LSBs 10 % off (all six scale factors of a consumer unit on the
- * three-cycle table plan): two passes converge and are consistent. */
-static void test_lsb_10_percent_two_passes(void **state)
+/* sc_gen PLAN --seed SEED's consumer unit with its six scale factors 10 %
+ * off (nominal LSBs 10 % off): the sc_gen arguments that draw it into gen. */
+static void lsb10_unit(const char *plan, int seed, char *gen, size_t n)
 {
-    char drawn[512], truth[512], gen[700], health[64];
-    double rms;
-    (void)state;
+    char drawn[512], truth[512];
     snprintf(drawn, sizeof drawn, "%s", ht_path("lsb10-drawn.txt"));
-    snprintf(truth, sizeof truth, "%s", ht_path("lsb10-truth.txt"));
-    assert_int_equal(ht_sh("%s --log %s --grade consumer --seed 3 --write-truth %s --quiet", HT_GEN,
-                           ht_path("lsb10-draw.lcmlog"), drawn),
+    snprintf(truth, sizeof truth, "%s-%d", ht_path("lsb10-truth.txt"), seed);
+    assert_int_equal(ht_sh("%s --log %s --grade consumer %s --seed %d --write-truth %s --quiet",
+                           HT_GEN, ht_path("lsb10-draw.lcmlog"), plan, seed, drawn),
                      0);
-    /* the drawn unit with its six scale factors 10 % off */
     assert_int_equal(ht_sh("awk '$1 ~ /^(acc.gamma|gyro.theta).(xx|yy|zz)$/ {"
                            "$2 = (++n %% 2 ? 0.1 : -0.1)} {print}' %s > %s && "
                            "test $(grep -cE '^(acc.gamma|gyro.theta).(xx|yy|zz) -?0.1$' %s) = 6",
                            drawn, truth, truth),
                      0);
-    snprintf(gen, sizeof gen, "--seed 3 --truth %s", truth);
+    snprintf(gen, n, "%s --seed %d --truth %s", plan, seed, truth);
+}
+
+/* Nominal LSBs 10 % off (all six scale factors of a consumer unit on the
+ * three-cycle table plan): two passes converge and are consistent. */
+static void test_lsb_10_percent_two_passes(void **state)
+{
+    char gen[800], health[64];
+    double rms;
+    (void)state;
+    lsb10_unit("", 3, gen, sizeof gen);
     (void)calibrate("lsb10.lcmlog", gen, "consumer", "", &rms, health, sizeof health);
     assert_true(calibrate("lsb10.lcmlog", gen, "consumer", "--passes 2", &rms, health,
                           sizeof health) < 4.0);
     assert_true(rms >= 0.7 && rms <= 1.3);
     assert_string_equal(health, "ok");
+}
+
+/* The same unit in a hand session of 30 poses: seed 3 diverges in one
+ * pass and is consistent in two. Seed 4 diverges so far that its estimate
+ * is no configuration (sc_config_check refuses it as a priori values): the
+ * second pass starts from the user's values again and repeats the first,
+ * and the result says so (health diverged, both passes listed) instead of
+ * the unit being refused and missing from the result. */
+static void test_lsb_10_percent_hand_sessions(void **state)
+{
+    char gen[800], health[64];
+    double rms;
+    ht_result_t r;
+    (void)state;
+    lsb10_unit("--plan hand --hand poses", 3, gen, sizeof gen);
+    (void)calibrate("lsb10h3.lcmlog", gen, "consumer", "--motion hand", &rms, health, sizeof health);
+    assert_string_not_equal(health, "ok");
+    assert_true(calibrate("lsb10h3.lcmlog", gen, "consumer", "--motion hand --passes 2", &rms,
+                          health, sizeof health) < 4.0);
+    assert_true(rms >= 0.7 && rms <= 1.3);
+    assert_string_equal(health, "ok");
+    lsb10_unit("--plan hand --hand poses", 4, gen, sizeof gen);
+    (void)calibrate("lsb10h4.lcmlog", gen, "consumer", "--motion hand --passes 2", &rms, health,
+                    sizeof health);
+    assert_string_equal(health, "diverged");
+    assert_int_equal(ht_load_result(ht_path("lsb10h4.lcmlog.json"), &r), 0);
+    assert_int_equal(r.n, 1);
+    assert_int_equal(ht_sh("grep -q '\"pass_health\": \\[\"diverged\", \"diverged\"\\]' %s",
+                           ht_path("lsb10h4.lcmlog.json")),
+                     0);
+    ht_free_result(&r);
 }
 
 /* Where one pass is already linear (mems, the paper's table plan), a
@@ -358,6 +396,7 @@ int main(void)
         cmocka_unit_test(test_mems_hand_sessions_are_consistent),
         cmocka_unit_test(test_consumer_hand_sessions_two_passes),
         cmocka_unit_test(test_lsb_10_percent_two_passes),
+        cmocka_unit_test(test_lsb_10_percent_hand_sessions),
         cmocka_unit_test(test_second_pass_of_a_linear_first),
         cmocka_unit_test(test_passes_refused),
         cmocka_unit_test(test_hand_options_out_of_range),
