@@ -1177,6 +1177,12 @@ static void test_ferraris_checks_without_a_filter(void **state)
                      2);
     assert_int_equal(ht_sh("%s %s 0 2>/dev/null", HOST_BIN_DIR "/rest_fit", FERRARIS), 2);
     assert_int_equal(ht_sh("%s /nonexistent.csv 102.4 2>/dev/null", HOST_BIN_DIR "/rest_fit"), 2);
+    /* an empty field is a file:line error, never a zero */
+    assert_int_equal(ht_sh("(head -20 %s; echo '5,1,2,3,,5,6') >%s", FERRARIS, ht_path("empty.csv")), 0);
+    assert_int_equal(ht_sh("%s %s 102.4 2>%s", HOST_BIN_DIR "/rest_fit", ht_path("empty.csv"),
+                           ht_path("empty.err")),
+                     2);
+    assert_int_equal(ht_sh("grep -q 'empty.csv:21: ' %s", ht_path("empty.err")), 0);
 }
 
 int main(void)

@@ -244,25 +244,30 @@ static int read_csv(fit_t *F, const char *path)
     while (fgets(line, sizeof line, fp)) {
         double v[64];
         char *s = line, *e;
+        int got = 0; /* fields 0 .. got - 1 parsed */
         lineno++;
         for (c = 0; c < 64; c++) {
             v[c] = strtod(s, &e);
             if (e == s) break;
+            got = c + 1;
             s = e;
             if (*s == ',') s++;
             else break;
         }
         for (i = 0; i < 6; i++)
-            if (idx[i] > c || !isfinite(v[idx[i]])) {
+            if (idx[i] >= got || !isfinite(v[idx[i]])) {
                 fclose(fp);
                 fprintf(stderr, "rest_fit: %s:%zu: a column is missing or not a number\n", path, lineno);
                 return 2;
             }
         if (F->n == cap) {
+            double *w2, *f2;
             cap = cap ? 2 * cap : 4096;
-            F->w = realloc(F->w, 3 * cap * sizeof *F->w);
-            F->f = realloc(F->f, 3 * cap * sizeof *F->f);
-            if (!F->w || !F->f) { fclose(fp); return die("out of memory", NULL); }
+            w2 = realloc(F->w, 3 * cap * sizeof *F->w);
+            F->w = w2 ? w2 : F->w;
+            f2 = realloc(F->f, 3 * cap * sizeof *F->f);
+            F->f = f2 ? f2 : F->f;
+            if (!w2 || !f2) { fclose(fp); return die("out of memory", NULL); }
         }
         for (i = 0; i < 3; i++) {
             F->w[3 * F->n + (size_t)i] = v[idx[i]] * DEG;
@@ -332,7 +337,7 @@ int main(int argc, char **argv)
     static fit_t F;
     double p[NP] = {0}, *r, *r2, *J, A[NP * NP], g[NP], *links, fmag[MAX_RESTS];
     size_t m, k, nd;
-    int a, i, j, it, free_idx[NP], nf = 0, st;
+    int a, i, j, it, free_idx[NP], nf = 0, st = 0;
     char *end;
     if (argc < 3) return die("usage: rest_fit CSV RATE_HZ [--gravity G] [--hold-acc TSV [--free NAME,...]]", NULL);
     F.gravity = 9.806199; /* sc_import's default: normal gravity at 45 deg */
@@ -351,9 +356,11 @@ int main(int argc, char **argv)
             return die("unknown argument", argv[a]);
     }
     if (F.free_mask && !F.hold_acc) return die("--free needs --hold-acc", NULL);
-    if ((st = read_csv(&F, argv[1])) != 0) return st;
-    find_rests(&F);
-    if (F.nr < 3) return die("fewer than 3 rests found", argv[1]);
+    if ((st = read_csv(&F, argv[1])) != 0 || (find_rests(&F), F.nr < 3)) {
+        free(F.w);
+        free(F.f);
+        return st != 0 ? st : die("fewer than 3 rests found", argv[1]);
+    }
     for (i = 0; i < NP; i++) {
         if (held(&F, i)) p[i] = F.held[i];
         else free_idx[nf++] = i;
@@ -362,7 +369,10 @@ int main(int argc, char **argv)
     nd = m - NP;
     r = malloc(m * sizeof *r); r2 = malloc(m * sizeof *r2);
     J = malloc(m * NP * sizeof *J); links = malloc(F.nr * sizeof *links);
-    if (!r || !r2 || !J || !links) return die("out of memory", NULL);
+    if (!r || !r2 || !J || !links) {
+        st = die("out of memory", NULL);
+        goto done;
+    }
     for (it = 0; it < 20; it++) {
         double step = 0;
         residuals(&F, p, r, NULL, NULL);
@@ -382,7 +392,10 @@ int main(int argc, char **argv)
                 A[i * nf + j] = s;
             }
         }
-        if (!chol(A, nf)) return die("the normal equations are singular", NULL);
+        if (!chol(A, nf)) {
+            st = die("the normal equations are singular", NULL);
+            goto done;
+        }
         chol_solve(A, nf, g);
         for (i = 0; i < nf; i++) { p[free_idx[i]] += g[i]; step = fmax(step, fabs(g[i])); }
         if (step < 1e-10) break;
@@ -396,7 +409,7 @@ int main(int argc, char **argv)
         /* degrees of freedom: a link's cross product has two (it is
          * perpendicular to the measured direction) */
         dof = (double)(F.nr + 2 * (F.nr - 1)) - (double)nf;
-        scale = chi2 / dof > 1 ? sqrt(chi2 / dof) : 1;
+        scale = dof > 0 && chi2 / dof > 1 ? sqrt(chi2 / dof) : 1;
         for (k = 0; k + 1 < F.nr; k++) lr += links[k] * links[k];
         for (k = 0; k < F.nr; k++) fm += fmag[k] / (double)F.nr;
         for (k = 0; k < F.nr; k++) fs += (fmag[k] - fm) * (fmag[k] - fm) / (double)F.nr;
@@ -404,7 +417,7 @@ int main(int argc, char **argv)
                "sigmas below scaled by %.2f)\n", F.nr, F.nr - 1,
                !F.hold_acc ? "all 21 fitted" : F.free_mask ? "accelerometer held but --free, gyro fitted"
                                                            : "accelerometer held, gyro fitted",
-               chi2 / dof, chi2_f, chi2 - chi2_f, scale);
+               dof > 0 ? chi2 / dof : 0.0, chi2_f, chi2 - chi2_f, scale);
         printf("# links RMS %.3f deg; |f| spread (std) %.3f mg; each link:", sqrt(lr / (double)(F.nr - 1)),
                sqrt(fs) / 9.80665e-3);
         for (k = 0; k + 1 < F.nr; k++) printf(" %.2f", links[k]);
@@ -418,6 +431,7 @@ int main(int argc, char **argv)
             j++;
         }
     }
+done:
     free(r); free(r2); free(J); free(links); free(F.w); free(F.f);
-    return 0;
+    return st;
 }
