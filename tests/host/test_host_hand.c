@@ -243,11 +243,12 @@ static void test_lsb_10_percent_two_passes(void **state)
 }
 
 /* The same unit in a hand session of 30 poses: seed 3 diverges in one
- * pass and is consistent in two. Seed 4 diverges so far that its estimate
- * is no configuration (sc_config_check refuses it as a priori values): the
- * second pass starts from the user's values again and repeats the first,
- * and the result says so (health diverged, both passes listed) instead of
- * the unit being refused and missing from the result. */
+ * pass and is consistent in two. Seed 4 fails in the first pass (in double
+ * it diverges so far that its estimate is no configuration: sc_config_check
+ * refuses it as a priori values; in float it ends in a numeric error):
+ * the second pass starts from the user's values again and repeats the
+ * first, and the result says so (the same health twice) instead of the
+ * unit being refused and missing from the result. */
 static void test_lsb_10_percent_hand_sessions(void **state)
 {
     char gen[800], health[64];
@@ -264,10 +265,10 @@ static void test_lsb_10_percent_hand_sessions(void **state)
     lsb10_unit("--plan hand --hand poses", 4, gen, sizeof gen);
     (void)calibrate("lsb10h4.lcmlog", gen, "consumer", "--motion hand --passes 2", &rms, health,
                     sizeof health);
-    assert_string_equal(health, "diverged");
+    assert_string_not_equal(health, "ok");
     assert_int_equal(ht_load_result(ht_path("lsb10h4.lcmlog.json"), &r), 0);
     assert_int_equal(r.n, 1);
-    assert_int_equal(ht_sh("grep -q '\"pass_health\": \\[\"diverged\", \"diverged\"\\]' %s",
+    assert_int_equal(ht_sh("grep -q '\"pass_health\": \\[\"%s\", \"%s\"\\]' %s", health, health,
                            ht_path("lsb10h4.lcmlog.json")),
                      0);
     ht_free_result(&r);
