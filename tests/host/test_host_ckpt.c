@@ -202,6 +202,12 @@ static void test_sigkill_and_resume(void **state)
         }
         kill(pid, SIGKILL);
         assert_int_equal(waitpid(pid, &status, 0), pid);
+        if (WIFEXITED(status)) {
+            /* it ended between the check above and the kill */
+            assert_int_equal(WEXITSTATUS(status), 0);
+            finished = 1;
+            break;
+        }
         assert_true(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL);
         kills++;
         resumes += attempt > 0;
