@@ -17,7 +17,6 @@
  * x' = x + P S^-1 (p0 - m), P' = P. The frame states (attitude, Earth
  * rate) keep their prior and are not swapped.
  */
-#include <math.h>
 #include <string.h>
 #include "sc_instance.h"
 #include "sc_attr.h"
@@ -26,40 +25,39 @@
 #define N SC_N_STATES
 
 /* the prior sc_init gave state k: a held group's variance is scaled down */
-static double prior_var(const sc_instance_t *c, const sc_real_t *sigma0, int k)
+static sc_real_t prior_var(const sc_instance_t *c, const sc_real_t *sigma0, int k)
 {
-    const double s = sc_estimated(c, k) ? (double)sigma0[k]
-                                        : (double)sigma0[k] * (double)SC_FIXED_SIGMA_SCALE;
+    const sc_real_t s = sc_estimated(c, k) ? sigma0[k] : sigma0[k] * SC_FIXED_SIGMA_SCALE;
     return s * s;
 }
 
 /* A X = B in place for the n x n A and the n x m B (row-major), partial
  * pivoting; 0 if A is singular. */
-static int solve(double *A, double *B, int n, int m)
+static int solve(sc_real_t *A, sc_real_t *B, int n, int m)
 {
     int i, j, k;
     for (k = 0; k < n; k++) {
         int piv = k;
         for (i = k + 1; i < n; i++) {
-            piv = fabs(A[i * n + k]) > fabs(A[piv * n + k]) ? i : piv;
+            piv = sc_fabs(A[i * n + k]) > sc_fabs(A[piv * n + k]) ? i : piv;
         }
-        if (!(fabs(A[piv * n + k]) > 0.0)) {
+        if (!(sc_fabs(A[piv * n + k]) > SC_R(0.0))) {
             return 0;
         }
         if (piv != k) {
             for (j = 0; j < n; j++) {
-                const double t = A[k * n + j];
+                const sc_real_t t = A[k * n + j];
                 A[k * n + j] = A[piv * n + j];
                 A[piv * n + j] = t;
             }
             for (j = 0; j < m; j++) {
-                const double t = B[k * m + j];
+                const sc_real_t t = B[k * m + j];
                 B[k * m + j] = B[piv * m + j];
                 B[piv * m + j] = t;
             }
         }
         for (i = k + 1; i < n; i++) {
-            const double f = A[i * n + k] / A[k * n + k];
+            const sc_real_t f = A[i * n + k] / A[k * n + k];
             for (j = k; j < n; j++) {
                 A[i * n + j] -= f * A[k * n + j];
             }
@@ -70,7 +68,7 @@ static int solve(double *A, double *B, int n, int m)
     }
     for (k = n - 1; k >= 0; k--) {
         for (j = 0; j < m; j++) {
-            double s = B[k * m + j];
+            sc_real_t s = B[k * m + j];
             for (i = k + 1; i < n; i++) {
                 s -= A[k * n + i] * B[i * m + j];
             }
@@ -85,10 +83,9 @@ SC_COLD sc_status_t sc_recentre_prior(sc_calib_t *cal, const sc_real_t p0[SC_N_S
 {
     /* host only: not reentrant */
     static sc_real_t P[N * N];
-    static double M[N * N], B[N * (N + 1)];
+    static sc_real_t M[N * N], B[N * (N + 1)];
     sc_instance_t *c;
-    double w[N], d[N];
-    sc_real_t xn[N];
+    sc_real_t w[N], d[N], xn[N];
     sc_status_t st;
     int i, k, swap = 0;
     if (cal == NULL || p0 == NULL || sigma0 == NULL) {
@@ -100,26 +97,26 @@ SC_COLD sc_status_t sc_recentre_prior(sc_calib_t *cal, const sc_real_t p0[SC_N_S
         return st;
     }
     for (k = 0; k < N; k++) {
-        const double vm = prior_var(c, c->cfg.sigma0, k), vu = prior_var(c, sigma0, k);
-        const double est = (double)c->p[k] + (double)c->x[k];
-        if (!isfinite((double)p0[k]) || !isfinite((double)sigma0[k]) || !(vu > 0.0)) {
+        const sc_real_t vm = prior_var(c, c->cfg.sigma0, k), vu = prior_var(c, sigma0, k);
+        const sc_real_t est = c->p[k] + c->x[k];
+        if (!sc_isfinite(p0[k]) || !sc_isfinite(sigma0[k]) || !(vu > SC_R(0.0))) {
             return SC_E_NAN;
         }
         if (k < SC_N_NAV) {
-            w[k] = 0.0;
-            d[k] = 0.0;
+            w[k] = SC_R(0.0);
+            d[k] = SC_R(0.0);
         } else {
-            w[k] = ((double)p0[k] - est) / vu - ((double)c->cfg.p0[k] - est) / vm;
-            d[k] = 1.0 / vu - 1.0 / vm;
+            w[k] = (p0[k] - est) / vu - (c->cfg.p0[k] - est) / vm;
+            d[k] = SC_R(1.0) / vu - SC_R(1.0) / vm;
         }
-        swap = swap || d[k] != 0.0;
+        swap = swap || d[k] != SC_R(0.0);
     }
     /* M = I + P D; B = [P w | P] */
     for (i = 0; i < N; i++) {
-        double a = 0.0;
+        sc_real_t a = SC_R(0.0);
         for (k = 0; k < N; k++) {
-            const double pik = (double)P[i * N + k];
-            M[i * N + k] = (i == k ? 1.0 : 0.0) + pik * d[k];
+            const sc_real_t pik = P[i * N + k];
+            M[i * N + k] = (i == k ? SC_R(1.0) : SC_R(0.0)) + pik * d[k];
             a += pik * w[k];
             B[i * (N + 1) + 1 + k] = pik;
         }
@@ -129,18 +126,17 @@ SC_COLD sc_status_t sc_recentre_prior(sc_calib_t *cal, const sc_real_t p0[SC_N_S
         return SC_E_NAN;
     }
     for (i = 0; i < N; i++) {
-        const double xi = (double)c->x[i] + B[i * (N + 1)];
-        if (!isfinite(xi)) {
+        xn[i] = c->x[i] + B[i * (N + 1)];
+        if (!sc_isfinite(xn[i])) {
             return SC_E_NAN;
         }
-        xn[i] = (sc_real_t)xi;
         for (k = 0; k < N; k++) {
             /* symmetric: the mean of the two triangles */
-            const double v = 0.5 * (B[i * (N + 1) + 1 + k] + B[k * (N + 1) + 1 + i]);
-            if (!isfinite(v)) {
+            const sc_real_t v = SC_R(0.5) * (B[i * (N + 1) + 1 + k] + B[k * (N + 1) + 1 + i]);
+            if (!sc_isfinite(v)) {
                 return SC_E_NAN;
             }
-            P[i * N + k] = (sc_real_t)v;
+            P[i * N + k] = v;
         }
     }
     if (swap) {
