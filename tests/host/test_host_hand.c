@@ -326,16 +326,18 @@ static void test_second_pass_of_a_linear_first(void **state)
     assert_true(grow <= 1.01);
     assert_true(shrink < 0.5);
     assert_true(sqrt(ss2 / n) <= sqrt(ss1 / n));
+    {
+        /* the second pass consistent in its own sigmas */
+        double rms;
+        const double w = worst_z(&b.unit[0], &rms);
+        printf("    --passes 2: RMS |error|/sigma %.2f, worst %.2f, health %s\n", rms, w,
+               hj_str(b.unit[0].json, "health"));
+        assert_true(w < 4.0);
+        assert_true(rms >= 0.7 && rms <= 1.3);
+        assert_string_equal(hj_str(b.unit[0].json, "health"), "ok");
+    }
     ht_free_result(&a);
     ht_free_result(&b);
-    {
-        char health[64];
-        double rms;
-        assert_true(calibrate("lin2.lcmlog", "--seed 3", "mems", "--passes 2", &rms, health,
-                              sizeof health) < 4.0);
-        assert_true(rms >= 0.7 && rms <= 1.3);
-        assert_string_equal(health, "ok");
-    }
     assert_int_equal(ht_sh("grep -q '\"pass_health\": \\[\"[a-z_]*\", \"ok\"\\]' %s", o2), 0);
 }
 
