@@ -1085,9 +1085,9 @@ static void test_ferraris_beside_imucal(void **state)
          * one: docs/FERRARIS.md); selfcal's is printed */
         const char *cons = ht_path("consistency.txt");
         double sn = -1, sp = -1, ss = -1;
-        assert_int_equal(ht_sh("bash %s/rest_consistency.sh %s 102.4 none=none imucal=%s "
-                               "selfcal=%s >%s",
-                               IMP_TOOLS_DIR, FERRARIS, IMP_FIXTURE_DIR "/peer_selfcal.tsv",
+        assert_int_equal(ht_sh("%s %s 102.4 --check none=none --check imucal=%s "
+                               "--check selfcal=%s >%s",
+                               HOST_BIN_DIR "/rest_fit", FERRARIS, IMP_FIXTURE_DIR "/peer_selfcal.tsv",
                                ht_path("ferraris-hand.json"), cons),
                          0);
         f = fopen(cons, "r");

@@ -38,17 +38,16 @@ cat "$out/peer.md"
     --no-progress --quiet 2>/dev/null || true
 bash "$here/compare_peer.sh" "$out/ferraris_p0.json" "$fix/peer_selfcal.tsv" >"$out/peer_p0.md" || true
 echo "== started from the peer's calibration (p0 = peer): $(tail -1 "$out/peer_p0.md")"
-# each calibration's own consistency on the recording, no filter involved
-bash "$here/rest_consistency.sh" "$fix/example_ferraris_session.csv" 102.4 none=none \
-    imucal="$fix/peer_selfcal.tsv" selfcal="$out/ferraris.json" selfcal1="$out/ferraris-1pass.json" \
-    >"$out/consistency.txt"
 # a third calibration of the same data, without a filter (tools/import/rest_fit.c:
 # batch least squares on |f| at the rests and the rest-to-rest links)
 fcsv=$fix/example_ferraris_session.csv
 "$bin/rest_fit" "$fcsv" 102.4 >"$out/rest_fit.tsv"
 bash "$here/compare_peer.sh" "$out/ferraris.json" "$out/rest_fit.tsv" rest_fit >"$out/selfcal_vs_fit.md" || true
 bash "$here/compare_peer.sh" "$out/rest_fit.tsv" "$fix/peer_selfcal.tsv" >"$out/fit_vs_peer.md" || true
-bash "$here/rest_consistency.sh" "$fcsv" 102.4 rest_fit="$out/rest_fit.tsv" >>"$out/consistency.txt"
+# each calibration's own consistency on the recording, no filter involved
+"$bin/rest_fit" "$fcsv" 102.4 --check none=none --check imucal="$fix/peer_selfcal.tsv" \
+    --check selfcal="$out/ferraris.json" --check selfcal1="$out/ferraris-1pass.json" \
+    --check rest_fit="$out/rest_fit.tsv" >"$out/consistency.txt"
 # which of the peer's accelerometer values the links reject: its nine held (at
 # its own gravity, imucal's 9.81), the gyro fitted; then three of them freed
 {
@@ -65,7 +64,7 @@ bash "$here/rest_consistency.sh" "$fcsv" 102.4 rest_fit="$out/rest_fit.tsv" >>"$
         /spread \(std\)/ {for (i = 1; i <= NF; i++) if ($i == "(std)") s = $(i + 1)}
         END {printf "all 21 fitted:                                                 links RMS %s deg, |f| spread %s mg\n", l, s}'
 } >"$out/held.txt"
-echo "== rest to rest: gyro-predicted vs measured gravity; |f| at the rests (tools/import/rest_consistency.sh):"
+echo "== rest to rest: gyro-predicted vs measured gravity; |f| at the rests (rest_fit --check):"
 sed 's/^/   /' "$out/consistency.txt"
 echo "== rest_fit (a batch fit of the same checks, no filter): selfcal beside it: $(tail -1 "$out/selfcal_vs_fit.md"); it beside the peer: $(tail -1 "$out/fit_vs_peer.md")"
 sed 's/^/   /' "$out/held.txt"
@@ -105,7 +104,7 @@ if [ -n "${FERRARIS_PAGE:-}" ]; then
         echo
         echo "## Each calibration's consistency on the recording"
         echo
-        echo "No filter: \`tools/import/rest_consistency.sh\` finds the rests (0.1 s blocks,"
+        echo "No filter: \`rest_fit --check\` (tools/import/rest_fit.c) finds the rests (0.1 s blocks,"
         echo "rate below 8.5 deg/s, f steady within 0.1 m/s^2, at least 1.5 s) and applies a"
         echo "calibration to both sensors. Two checks. Rest to rest: it integrates the gyro"
         echo "rates from the middle of one rest to the middle of the next and compares the"

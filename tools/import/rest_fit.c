@@ -1,22 +1,31 @@
-/* rest_fit: a batch least-squares calibration of a recording from its rests,
- * without a filter - the cross-check of docs/FERRARIS.md.
+/* rest_fit: a recording's rests, without a filter: a calibration's
+ * consistency on them, or a batch least-squares calibration from them - the
+ * cross-checks of docs/FERRARIS.md.
  *
+ *   rest_fit CSV RATE_HZ --check NAME=FILE... [--list-rests]
  *   rest_fit CSV RATE_HZ [--gravity G] [--hold-acc TSV [--free NAME,...]]
  *
- * G defaults to sc_import's (normal gravity at 45 deg, 9.8062 m/s^2).
- *
  * CSV: columns gyr_x gyr_y gyr_z (deg/s) and acc_x acc_y acc_z (m/s^2) by
- * name, a fixed rate. The rests are found as tools/import/rest_consistency.sh
- * finds them on the raw data (0.1 s blocks: rate below 8.5 deg/s, each
- * block's mean specific force within 0.1 m/s^2 of its run's first, at least
- * 1.5 s). The 21 parameters of the consumer model without temperature
- * (selfcal's names, INTERFACES.md: raw = (I + Gamma) f + b, Gamma lower
- * triangular; raw = (I + Theta) w + b) are the Gauss-Newton minimum of
- *   - at every rest, the calibrated |f| against gravity (sigma 0.1 mg);
- *   - between consecutive rests, the gravity direction the calibrated gyro
- *     rates carry from the middle of one to the middle of the next against
- *     the one measured there (sigma 0.1 deg), the link
- *     rest_consistency.sh prints;
+ * name, a fixed rate. A rest: 0.1 s blocks with the mean rate below 8.5
+ * deg/s, each block's mean specific force within 0.1 m/s^2 of its run's
+ * first, at least 1.5 s. The link between consecutive rests: the gravity
+ * direction the gyro rates carry from the middle of one to the middle of
+ * the next, against the one measured there.
+ *
+ * --check applies each calibration (FILE: "none", host_sim's result JSON, or
+ * a TSV "name value" in selfcal's names, SI; missing parameters are 0) to
+ * both sensors, finds the rests in the calibrated data and prints two lines
+ * per calibration: each link's angle in degrees (RMS, max, each), and the
+ * calibrated |f| at the rests (every rest sees the same gravity: the
+ * accelerometers alone). --list-rests also lists the rests.
+ *
+ * Without --check it fits the 21 parameters of the consumer model without
+ * temperature (selfcal's names, INTERFACES.md: raw = (I + Gamma) f + b,
+ * Gamma lower triangular; raw = (I + Theta) w + b), the rests found in the
+ * raw data, as the Gauss-Newton minimum of
+ *   - at every rest, the calibrated |f| against gravity G (sigma 0.1 mg; G
+ *     defaults to sc_import's, normal gravity at 45 deg, 9.8062 m/s^2);
+ *   - every link's angle (sigma 0.1 deg);
  *   - the consumer grade's a priori sigmas about zero (50 mg, 3 %, 2 deg/s),
  *     the prior selfcal starts from.
  * No residual asks a rest's mean rate to be zero: a hand-held rest turns
@@ -28,10 +37,11 @@
  * peer's calibration, say) and fits the gyro's twelve alone: the best any
  * gyro calibration does with that accelerometer calibration; --free then
  * fits the accelerometer parameters it names too (which of the held values
- * the data reject).
+ * the data reject). Prints "name value sigma" lines (SI: a TSV --check
+ * reads) and '#' lines with the residuals.
  *
- * Prints "name value sigma" lines (SI, a TSV rest_consistency.sh reads) and
- * '#' lines with the residuals. Exit 0, or 2 on bad usage or input. */
+ * Shares no code with the library on purpose: it checks the library's
+ * results. Exit 0, or 2 on bad usage or input. */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -55,7 +65,8 @@ static const double SIG_F = 0.1e-3 * 9.80665, SIG_LINK = 0.1 * DEG;
 
 typedef struct {
     size_t n;
-    double *w, *f;      /* raw, 3 per sample: rad/s, m/s^2 */
+    double *w, *f;      /* 3 per sample: rad/s, m/s^2; raw, or calibrated by --check */
+    double *w0, *f0;    /* --check: the raw samples */
     double dt, gravity;
     size_t r0[MAX_RESTS], r1[MAX_RESTS]; /* rest k: samples [r0, r1) */
     double fm[MAX_RESTS][3]; /* raw mean specific force over each rest */
@@ -279,7 +290,7 @@ static int read_csv(fit_t *F, const char *path)
     return 0;
 }
 
-/* the rests of rest_consistency.sh, on the raw data */
+/* the rests of F->w, F->f (see the top) */
 static void find_rests(fit_t *F)
 {
     const size_t B = 10;
@@ -314,21 +325,91 @@ static void find_rests(fit_t *F)
     }
 }
 
-static int read_hold(fit_t *F, const char *path)
+/* The 21 values of a calibration file into p (0 where absent), which ones in
+ * *got (bit i: names[i]): a TSV "name value", or host_sim's result JSON (a
+ * line with "name": "..." and "estimate": ...). */
+static int read_params(const char *path, double p[NP], unsigned *got)
 {
     FILE *fp = fopen(path, "r");
-    char line[512], name[128];
+    char line[1024], name[128];
     double v;
-    int i, got = 0;
+    int i;
     if (!fp) return die(path, strerror(errno));
+    *got = 0;
+    for (i = 0; i < NP; i++) p[i] = 0;
     while (fgets(line, sizeof line, fp)) {
-        if (line[0] == '#' || sscanf(line, "%127s %lf", name, &v) != 2) continue;
-        for (i = 0; i < N_ACC; i++)
-            if (strcmp(name, names[i]) == 0) { F->held[i] = v; got |= 1 << i; }
+        const char *n = strstr(line, "\"name\": \""), *e = strstr(line, "\"estimate\": ");
+        if (n && e) {
+            if (sscanf(n + 9, "%127[^\"]", name) != 1 || sscanf(e + 12, "%lf", &v) != 1) continue;
+        } else if (line[0] == '#' || sscanf(line, "%127s %lf", name, &v) != 2) {
+            continue;
+        }
+        for (i = 0; i < NP; i++)
+            if (strcmp(name, names[i]) == 0) { p[i] = v; *got |= 1u << i; }
     }
     fclose(fp);
-    if (got != (1 << N_ACC) - 1) return die(path, "needs all nine acc.bias and acc.gamma values");
+    return 0;
+}
+
+static int read_hold(fit_t *F, const char *path)
+{
+    unsigned got;
+    int st = read_params(path, F->held, &got);
+    if (st != 0) return st;
+    if ((got & ((1u << N_ACC) - 1)) != (1u << N_ACC) - 1)
+        return die(path, "needs all nine acc.bias and acc.gamma values");
     F->hold_acc = 1;
+    return 0;
+}
+
+/* --check NAME=FILE: F->w, F->f := the raw samples calibrated by FILE's
+ * values; the rests and links found in them; two lines printed (three and
+ * more with list). */
+static int check(fit_t *F, const char *spec, int list)
+{
+    const char *eq = strchr(spec, '=');
+    double p[NP] = {0}, zero[NP] = {0}, G[9], T[9], *r, links[MAX_RESTS], fmag[MAX_RESTS];
+    double lr = 0, lmax = 0, fm = 0, fs = 0;
+    unsigned got = 0;
+    char name[64];
+    size_t j, k;
+    int st;
+    if (eq == NULL || eq == spec || (size_t)(eq - spec) >= sizeof name)
+        return die("--check needs NAME=FILE", spec);
+    memcpy(name, spec, (size_t)(eq - spec));
+    name[eq - spec] = 0;
+    if (strcmp(eq + 1, "none") != 0 && (st = read_params(eq + 1, p, &got)) != 0) return st;
+    acc_matrix(p, G);
+    gyro_matrix(p, T);
+    for (j = 0; j < F->n; j++) {
+        calib(T, p + 9, F->w0 + 3 * j, F->w + 3 * j);
+        calib(G, p, F->f0 + 3 * j, F->f + 3 * j);
+    }
+    find_rests(F);
+    if (F->nr < 2) return die("fewer than 2 rests found with the calibration", spec);
+    r = malloc(n_resid(F) * sizeof *r);
+    if (r == NULL) return die("out of memory", NULL);
+    residuals(F, zero, r, links, fmag); /* the data are calibrated already */
+    free(r);
+    for (k = 0; k + 1 < F->nr; k++) {
+        lr += links[k] * links[k];
+        lmax = links[k] > lmax ? links[k] : lmax;
+    }
+    printf("%-8s %zu motions between %zu rests: RMS %.3f deg, max %.3f deg; each:", name, F->nr - 1,
+           F->nr, sqrt(lr / (double)(F->nr - 1)), lmax);
+    for (k = 0; k + 1 < F->nr; k++) printf(" %.2f", links[k]);
+    printf("\n");
+    for (k = 0; k < F->nr; k++) {
+        if (list)
+            printf("rest %zu: t %.1f..%.1f s, f %.3f %.3f %.3f\n", k + 1, (double)F->r0[k] * F->dt,
+                   (double)F->r1[k] * F->dt, F->fm[k][0], F->fm[k][1], F->fm[k][2]);
+        fm += fmag[k] / (double)F->nr;
+    }
+    for (k = 0; k < F->nr; k++) fs += (fmag[k] - fm) * (fmag[k] - fm) / (double)F->nr;
+    printf("%-8s |f| at the %zu rests: mean %.5f m/s^2, spread (std) %.3f mg; each, mg from the mean:",
+           name, F->nr, fm, sqrt(fs) / 9.80665e-3);
+    for (k = 0; k < F->nr; k++) printf(" %+.2f", (fmag[k] - fm) / 9.80665e-3);
+    printf("\n");
     return 0;
 }
 
@@ -337,9 +418,11 @@ int main(int argc, char **argv)
     static fit_t F;
     double p[NP] = {0}, *r, *r2, *J, A[NP * NP], g[NP], *links, fmag[MAX_RESTS];
     size_t m, k, nd;
-    int a, i, j, it, free_idx[NP], nf = 0, st = 0;
+    int a, i, j, it, free_idx[NP], nf = 0, st = 0, checks = 0, list = 0;
     char *end;
-    if (argc < 3) return die("usage: rest_fit CSV RATE_HZ [--gravity G] [--hold-acc TSV [--free NAME,...]]", NULL);
+    if (argc < 3)
+        return die("usage: rest_fit CSV RATE_HZ --check NAME=FILE... [--list-rests] | "
+                   "rest_fit CSV RATE_HZ [--gravity G] [--hold-acc TSV [--free NAME,...]]", NULL);
     F.gravity = 9.806199; /* sc_import's default: normal gravity at 45 deg */
     F.dt = strtod(argv[2], &end);
     if (*end || !(F.dt > 0)) return die("RATE_HZ must be a positive number", argv[2]);
@@ -352,10 +435,33 @@ int main(int argc, char **argv)
             if ((st = read_hold(&F, argv[++a])) != 0) return st;
         } else if (strcmp(argv[a], "--free") == 0 && a + 1 < argc) {
             if ((st = parse_free(&F, argv[++a])) != 0) return st;
+        } else if (strcmp(argv[a], "--check") == 0 && a + 1 < argc) {
+            checks++;
+            a++;
+        } else if (strcmp(argv[a], "--list-rests") == 0) {
+            list = 1;
         } else
             return die("unknown argument", argv[a]);
     }
     if (F.free_mask && !F.hold_acc) return die("--free needs --hold-acc", NULL);
+    if (checks > 0 && F.hold_acc) return die("--check takes no --hold-acc", NULL);
+    if (checks > 0) {
+        if ((st = read_csv(&F, argv[1])) != 0) goto done_check;
+        F.w0 = F.w;
+        F.f0 = F.f;
+        F.w = malloc(3 * F.n * sizeof *F.w);
+        F.f = malloc(3 * F.n * sizeof *F.f);
+        if (!F.w || !F.f) {
+            st = die("out of memory", NULL);
+            goto done_check;
+        }
+        for (a = 3; a < argc && st == 0; a++)
+            if (strcmp(argv[a], "--check") == 0) st = check(&F, argv[++a], list);
+done_check:
+        free(F.w); free(F.f); free(F.w0); free(F.f0);
+        return st;
+    }
+    if (list) return die("--list-rests goes with --check", NULL);
     if ((st = read_csv(&F, argv[1])) != 0 || (find_rests(&F), F.nr < 3)) {
         free(F.w);
         free(F.f);
